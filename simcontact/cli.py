@@ -1,0 +1,126 @@
+"""Command-line interface: ``simcontact run | validate | plan | keys``.
+
+Bad input is reported as one line per problem (file, TOML line or dotted key, allowed values)
+with exit code 2 and no traceback; a run that fails or is interrupted exits 1.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, ProgressColumn, TextColumn, TimeRemainingColumn
+
+from .output.writer import OutputPathError
+from .scenario.loading import ScenarioError, load_scenario
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="simcontact: dynamic contact of deformable bodies with Coulomb friction.")
+console = Console(stderr=True)
+out_console = Console()
+
+SetOption = Annotated[Optional[list[str]], typer.Option(
+    "--set", help="override a scenario key: dotted.key=value (TOML value syntax); repeatable")]
+
+
+def _load(scenario: Path, overrides: list[str] | None):
+    try:
+        return load_scenario(scenario, overrides or [])
+    except ScenarioError as err:
+        console.print(f"[bold red]error[/] in {err.source}:", highlight=False)
+        for p in err.problems:
+            console.print(f"  {p}", highlight=False, markup=False)
+        raise typer.Exit(2) from None
+
+
+class _StepsPerSecond(ProgressColumn):
+    def render(self, task):
+        rate = task.fields.get("rate", 0.0)
+        return f"{rate:,.0f} steps/s"
+
+
+@app.command()
+def run(scenario: Path, set_: SetOption = None,
+        out: Annotated[Optional[Path], typer.Option("--out", help="output file (default output.path or runs/<name>.h5)")] = None,
+        overwrite: Annotated[bool, typer.Option(help="replace an existing output file")] = False,
+        quiet: Annotated[bool, typer.Option(help="no progress bar")] = False) -> None:
+    """Run SCENARIO and write its HDF5 time history."""
+    from .runner import run_scenario
+
+    s = _load(scenario, set_)
+    progress = None
+    bar = None
+    if not quiet:
+        bar = Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                       TextColumn("t = {task.fields[t]:.4g} / {task.fields[end]:.4g} s"), _StepsPerSecond(),
+                       TimeRemainingColumn(), console=console, transient=False)
+        task = bar.add_task(s.name, total=s.end_time, t=0.0, end=s.end_time, rate=0.0)
+        state = {"last": 0.0, "t0": time.perf_counter()}
+
+        def progress(t: float, step: int) -> None:
+            now = time.perf_counter()
+            if now - state["last"] > 0.1 or t >= s.end_time:
+                state["last"] = now
+                bar.update(task, completed=t, t=t, rate=step / max(now - state["t0"], 1e-9))
+        bar.start()
+    try:
+        result = run_scenario(s, out=out, overwrite=overwrite, progress=progress)
+    except OutputPathError as err:
+        if bar:
+            bar.stop()
+        console.print(f"[bold red]error[/]: {err}", highlight=False)
+        raise typer.Exit(2) from None
+    finally:
+        if bar:
+            bar.stop()
+    colour = {"completed": "green", "interrupted": "yellow", "failed": "red"}[result.status]
+    console.print(f"[{colour}]{result.status}[/]: {result.path} — {result.steps} steps, "
+                  f"{result.outputs} outputs, {result.wall_time_s:.2f} s wall"
+                  + (f" — {result.message}" if result.message else ""), highlight=False)
+    if result.status != "completed":
+        raise typer.Exit(1)
+
+
+@app.command()
+def validate(scenario: Path, set_: SetOption = None) -> None:
+    """Check SCENARIO and explain what it describes."""
+    from .plan import build_plan
+
+    s = _load(scenario, set_)
+    out_console.print(f"[green]ok[/]: {scenario} is a valid {s.dimension}D scenario '{s.name}'", highlight=False)
+    for name, m in s.materials.items():
+        kind = "elastic-ideally-plastic" if m.yield_stress else "elastic"
+        out_console.print(f"  material {name}: {kind}, c1 = {m.c1:.1f} m/s, c2 = {m.c2:.1f} m/s, "
+                          f"Z1 = {m.z1:.4g} Pa s/m, Z2 = {m.z2:.4g} Pa s/m, c2/c1 = {m.c2 / m.c1:.4f}",
+                          highlight=False)
+    for cname, c in s.contacts.items():
+        m = s.materials[s.bodies[c.body].material]
+        note = ""
+        if c.friction >= m.c2 / m.c1:
+            note = f" (above the paper's contraction bound c2/c1 = {m.c2 / m.c1:.3f}: safeguarded iteration)"
+        out_console.print(f"  contact {cname}: {c.body}.{c.side} against {c.die}, f = {c.friction:g}{note}",
+                          highlight=False)
+    out_console.print(f"  {len(build_plan(s).entries)} stages; see `simcontact plan {scenario}`", highlight=False)
+
+
+@app.command()
+def plan(scenario: Path, set_: SetOption = None) -> None:
+    """List the stages the run of SCENARIO will execute, and why each is there."""
+    from .plan import build_plan
+
+    out_console.print(build_plan(_load(scenario, set_)).to_text(), highlight=False, markup=False, soft_wrap=True)
+
+
+@app.command()
+def keys() -> None:
+    """Print every scenario key with its unit, default and meaning (Markdown table)."""
+    from .scenario.keys import key_table
+
+    out_console.print(key_table(), highlight=False, markup=False, soft_wrap=True)
+
+
+def main() -> None:  # pragma: no cover
+    app()

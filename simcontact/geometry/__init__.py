@@ -1,0 +1,1 @@
+"""Rigid-die geometry: signed distance, contact direction and die velocity at body points."""

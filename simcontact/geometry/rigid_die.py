@@ -1,0 +1,52 @@
+"""A rigid die of the scenario bound to its geometry kernel and its prescribed motion."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..scenario.models import CircleDie, HalfPlaneDie, PlaneDie, PolygonDie
+from .dies import circle_gaps, half_plane_gaps, polygon_gaps
+
+
+class RigidDie:
+    """Evaluates gap, contact direction ``n_hat`` and die velocity at body points.
+
+    A 1D wall (``PlaneDie``) is the half-plane beyond the layer side it faces.
+    """
+
+    def __init__(self, model, facing_side: str | None = None):
+        self.model = model
+        m = model.motion
+        self.vx, self.vy = m.velocity
+        self.omega = m.angular_velocity
+        if isinstance(model, PlaneDie):
+            # the wall lies beyond the side: its outward normal points back into the layer
+            nx = -1.0 if facing_side == "right" else 1.0
+            self._shape = ("half_plane", model.position, 0.0, nx, 0.0)
+            centre = (model.position, 0.0)
+        elif isinstance(model, HalfPlaneDie):
+            n = np.asarray(model.normal, float)
+            n = n / np.linalg.norm(n)
+            self._shape = ("half_plane", model.point[0], model.point[1], n[0], n[1])
+            centre = model.point
+        elif isinstance(model, CircleDie):
+            self._shape = ("circle", model.center[0], model.center[1], model.radius)
+            centre = model.center
+        elif isinstance(model, PolygonDie):
+            self._vertices = np.asarray(model.vertices, float)
+            self._shape = ("polygon",)
+            centre = tuple(self._vertices.mean(axis=0))
+        else:  # pragma: no cover - the models are a closed set
+            raise TypeError(type(model))
+        self.cx0, self.cy0 = m.center if m.center is not None else centre
+
+    def gaps(self, x, y, t, gap, n_hat, v_die) -> None:
+        """Fill ``gap`` (m), ``n_hat`` (2, n) and ``v_die`` (2, n, m/s) for points ``x, y`` at ``t``."""
+        kind = self._shape[0]
+        motion = (self.cx0, self.cy0, self.vx, self.vy, self.omega, t)
+        if kind == "half_plane":
+            half_plane_gaps(x, y, *self._shape[1:], *motion, gap, n_hat, v_die)
+        elif kind == "circle":
+            circle_gaps(x, y, *self._shape[1:], *motion, gap, n_hat, v_die)
+        else:
+            polygon_gaps(x, y, self._vertices, *motion, gap, n_hat, v_die)

@@ -1,0 +1,1 @@
+"""Pure numerical kernels (numba, arrays and scalars only)."""

@@ -1,0 +1,116 @@
+"""The boundary contract: face state + impedance -> boundary velocity and traction.
+
+At a boundary face with outward unit normal ``n`` the characteristic leaving the body gives
+(physics.md §2)::
+
+    t = t0 + Z (w - v0),     Z = Z1 n(x)n + Z2 (I - n(x)n),     t = sigma . n
+
+with ``v0, t0 = sigma0 . n`` the state of the adjacent cell. Each boundary kind fixes what is
+missing: free ``t = 0``, prescribed velocity ``w = V``, prescribed traction ``t = T``,
+symmetry ``w.n = 0, t - (t.n) n = 0``; rigid-die and two-body contact solve problem (2.1) for
+``w`` (:mod:`simcontact.contact`). Arrays of boundary points have shape ``(2, n_points)``.
+Every kernel returns the power ``sum(t . w)`` per unit face area (W/m^2) so that the stage
+can book the work of the boundary.
+"""
+
+from numba import njit
+
+from ..state import S11, S12, S22, V1, V2
+
+LEFT, RIGHT, BOTTOM, TOP = 0, 1, 2, 3
+SIDE_CODES = {"left": LEFT, "right": RIGHT, "bottom": BOTTOM, "top": TOP}
+OUTWARD_NORMALS = {LEFT: (-1.0, 0.0), RIGHT: (1.0, 0.0), BOTTOM: (0.0, -1.0), TOP: (0.0, 1.0)}
+
+
+@njit(cache=True)
+def face_state(q, side, v0, t0):
+    """Copy the adjacent-cell velocity ``v0`` and traction ``t0 = sigma . n`` of one side.
+
+    ``q`` is ``(NQ, ny, nx)``; ``v0, t0`` are ``(2, n_points)`` with ``n_points = ny`` for
+    left/right and ``nx`` for bottom/top.
+    """
+    ny, nx = q.shape[1], q.shape[2]
+    if side == 0 or side == 1:
+        i = 0 if side == 0 else nx - 1
+        sgn = -1.0 if side == 0 else 1.0
+        for j in range(ny):
+            v0[0, j] = q[V1, j, i]
+            v0[1, j] = q[V2, j, i]
+            t0[0, j] = sgn * q[S11, j, i]
+            t0[1, j] = sgn * q[S12, j, i]
+    else:
+        j = 0 if side == 2 else ny - 1
+        sgn = -1.0 if side == 2 else 1.0
+        for i in range(nx):
+            v0[0, i] = q[V1, j, i]
+            v0[1, i] = q[V2, j, i]
+            t0[0, i] = sgn * q[S12, j, i]
+            t0[1, i] = sgn * q[S22, j, i]
+
+
+@njit(cache=True)
+def free_surface_velocity(v0, t0, n1, n2, z1, z2, w_bar):
+    """``w_bar = v0 - Z^{-1} t0``: the velocity the face takes when it is traction-free (m/s)."""
+    for k in range(v0.shape[1]):
+        tn = t0[0, k] * n1 + t0[1, k] * n2
+        w_bar[0, k] = v0[0, k] - tn * n1 / z1 - (t0[0, k] - tn * n1) / z2
+        w_bar[1, k] = v0[1, k] - tn * n2 / z1 - (t0[1, k] - tn * n2) / z2
+
+
+@njit(cache=True)
+def free_side(v0, t0, n1, n2, z1, z2, w, t):
+    """Free surface: ``t = 0`` and ``w = w_bar``. Returns the power (zero)."""
+    free_surface_velocity(v0, t0, n1, n2, z1, z2, w)
+    for k in range(v0.shape[1]):
+        t[0, k] = 0.0
+        t[1, k] = 0.0
+    return 0.0
+
+
+@njit(cache=True)
+def velocity_side(v0, t0, n1, n2, z1, z2, vx, vy, w, t):
+    """Prescribed velocity ``(vx, vy)`` m/s: ``t = t0 + Z (V - v0)``. Returns ``sum(t.w)``."""
+    power = 0.0
+    for k in range(v0.shape[1]):
+        d0 = vx - v0[0, k]
+        d1 = vy - v0[1, k]
+        dn = d0 * n1 + d1 * n2
+        w[0, k] = vx
+        w[1, k] = vy
+        t[0, k] = t0[0, k] + z1 * dn * n1 + z2 * (d0 - dn * n1)
+        t[1, k] = t0[1, k] + z1 * dn * n2 + z2 * (d1 - dn * n2)
+        power += t[0, k] * vx + t[1, k] * vy
+    return power
+
+
+@njit(cache=True)
+def traction_side(v0, t0, n1, n2, z1, z2, tx, ty, w, t):
+    """Prescribed traction ``(tx, ty)`` Pa: ``w = v0 + Z^{-1} (T - t0)``. Returns ``sum(t.w)``."""
+    power = 0.0
+    for k in range(v0.shape[1]):
+        d0 = tx - t0[0, k]
+        d1 = ty - t0[1, k]
+        dn = d0 * n1 + d1 * n2
+        t[0, k] = tx
+        t[1, k] = ty
+        w[0, k] = v0[0, k] + dn * n1 / z1 + (d0 - dn * n1) / z2
+        w[1, k] = v0[1, k] + dn * n2 / z1 + (d1 - dn * n2) / z2
+        power += tx * w[0, k] + ty * w[1, k]
+    return power
+
+
+@njit(cache=True)
+def symmetry_side(v0, t0, n1, n2, z1, z2, w, t):
+    """Plane of symmetry: ``w.n = 0`` and zero shear traction. Returns the power (zero)."""
+    for k in range(v0.shape[1]):
+        v0n = v0[0, k] * n1 + v0[1, k] * n2
+        t0n = t0[0, k] * n1 + t0[1, k] * n2
+        tn = t0n - z1 * v0n
+        # tangential part: the free-surface velocity of the shear wave
+        wt0 = (v0[0, k] - v0n * n1) - (t0[0, k] - t0n * n1) / z2
+        wt1 = (v0[1, k] - v0n * n2) - (t0[1, k] - t0n * n2) / z2
+        w[0, k] = wt0
+        w[1, k] = wt1
+        t[0, k] = tn * n1
+        t[1, k] = tn * n2
+    return 0.0

@@ -1,0 +1,45 @@
+"""Energies, displacement integration and finiteness checks of a body's state."""
+
+import numpy as np
+from numba import njit
+
+from ..state import NQ, S11, S12, S22, S33, V1, V2
+
+
+@njit(cache=True)
+def energies(q, rho, lam, mu, cell_volume):
+    """Kinetic and elastic strain energy of ``q`` (NQ, n_cells), J (per unit depth/area).
+
+    Strain energy density ``(s:s - lam/(3 lam + 2 mu) (tr s)^2) / (4 mu)``, the isotropic
+    compliance written in Lame constants.
+    """
+    kinetic = 0.0
+    strain = 0.0
+    c = lam / (3.0 * lam + 2.0 * mu)
+    for k in range(q.shape[1]):
+        kinetic += q[V1, k] * q[V1, k] + q[V2, k] * q[V2, k]
+        s11 = q[S11, k]
+        s22 = q[S22, k]
+        s33 = q[S33, k]
+        s12 = q[S12, k]
+        tr = s11 + s22 + s33
+        strain += s11 * s11 + s22 * s22 + s33 * s33 + 2.0 * s12 * s12 - c * tr * tr
+    return 0.5 * rho * kinetic * cell_volume, strain / (4.0 * mu) * cell_volume
+
+
+@njit(cache=True)
+def integrate_displacement(q, u, dt):
+    """``u += dt v`` for every cell; ``u`` is (2, n_cells) in m."""
+    for k in range(q.shape[1]):
+        u[0, k] += dt * q[V1, k]
+        u[1, k] += dt * q[V2, k]
+
+
+@njit(cache=True)
+def first_nonfinite(q):
+    """Index ``(component, cell)`` of the first non-finite value of ``q`` (NQ, n), or (-1, -1)."""
+    for k in range(q.shape[1]):
+        for c in range(NQ):
+            if not np.isfinite(q[c, k]):
+                return c, k
+    return -1, -1

@@ -1,0 +1,54 @@
+"""Stress correction of the elastic–ideally-plastic (von Mises) material: radial return.
+
+After the elastic update the stress is projected in the energy norm onto the yield set
+``sqrt(3/2) |dev s| <= Y``; for isotropic elasticity that scales the deviator and keeps the
+pressure (the paper's "procedure to correct the stresses"). Plane strain and the 1D layer both
+carry ``s11, s22, s33, s12`` (``s13 = s23 = 0``).
+"""
+
+import numpy as np
+from numba import njit
+
+from ..state import S11, S12, S22, S33
+
+
+@njit(cache=True)
+def radial_return(q, mu, yield_stress, eps_p, yielding, cell_volume):
+    """Return stresses outside the yield surface to it, in place.
+
+    Parameters
+    ----------
+    q : (NQ, n_cells) float64 view of a body's state (stresses Pa).
+    mu, yield_stress : shear modulus and yield stress, Pa.
+    eps_p : (n_cells,) accumulated equivalent plastic strain (1), incremented.
+    yielding : (n_cells,) int8, set to 1 where a correction happened (never reset here).
+    cell_volume : m^3 (per unit depth/area in 2D/1D).
+
+    Returns
+    -------
+    Plastic work of this correction, ``sum s : d eps_p * cell_volume`` (J, per unit depth/area).
+    """
+    work = 0.0
+    limit2 = (2.0 / 3.0) * yield_stress * yield_stress
+    for k in range(q.shape[1]):
+        s11 = q[S11, k]
+        s22 = q[S22, k]
+        s33 = q[S33, k]
+        s12 = q[S12, k]
+        p = (s11 + s22 + s33) / 3.0
+        d11 = s11 - p
+        d22 = s22 - p
+        d33 = s33 - p
+        norm2 = d11 * d11 + d22 * d22 + d33 * d33 + 2.0 * s12 * s12
+        if norm2 > limit2:
+            norm = np.sqrt(norm2)
+            scale = np.sqrt(limit2) / norm
+            q[S11, k] = p + scale * d11
+            q[S22, k] = p + scale * d22
+            q[S33, k] = p + scale * d33
+            q[S12, k] = scale * s12
+            # plastic strain increment (1 - scale) dev / (2 mu); equivalent strain sqrt(2/3)|.|
+            eps_p[k] += np.sqrt(2.0 / 3.0) * (1.0 - scale) * norm / (2.0 * mu)
+            work += scale * (1.0 - scale) * norm2 / (2.0 * mu) * cell_volume
+            yielding[k] = 1
+    return work

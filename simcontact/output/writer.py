@@ -1,0 +1,623 @@
+"""Streamed, crash-safe HDF5 run file that ``xarray.open_datatree`` reads as netCDF-4.
+
+Layout (see /work/shared/io-notes.md for the measurements behind each choice):
+
+* the root group holds attributes only (``status`` among them);
+* every output group (``bodies/<b>``, ``contacts/<c>``, ``history``) has its own unlimited
+  ``time`` coordinate (float64 seconds) and its own fixed dimensions;
+* every dimension is an HDF5 dimension scale with ``_Netcdf4Dimid``, attached to every
+  variable that uses it, so xarray/netCDF-C see the right dimension names *and order*;
+* the file format is pinned to ``libver=("v110", "v110")``; SWMR is switched on once every
+  group and variable is declared, and the file is flushed after each output time, so a run
+  killed at any moment leaves a file holding every flushed output time;
+* attributes cannot change under SWMR: ``close`` ends SWMR, closes, reopens the file ``r+``
+  and writes the final ``status``.
+
+Within one :meth:`RunWriter.write`, each group's data variables are extended and written
+first and its ``time`` last. A run killed in the middle of a write can thus leave some
+variables one output time longer than ``time``; :func:`open_run` trims every group to its
+shortest time-dependent variable, so a reader never sees a half-written output time.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import warnings
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import h5py
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    import xarray
+
+__all__ = [
+    "Axis",
+    "GroupLayout",
+    "OutputPathError",
+    "RunWriter",
+    "Variable",
+    "check_output_path",
+    "open_run",
+    "read_status",
+]
+
+LIBVER = ("v110", "v110")
+TIME = "time"
+#: Largest number of elements in one chunk of a field (one output time, tiled if larger).
+MAX_TILE_ELEMENTS = 64 * 1024
+#: Variables smaller than this (per output time) share a chunk between several output times,
+#: so that a scalar history is not stored as one 8-byte chunk per output time.
+SMALL_CHUNK_ELEMENTS = 4096
+MAX_TIMES_PER_CHUNK = 1024
+TIME_CHUNK = 1024
+COMPRESSIONS = ("none", "deflate")
+
+
+class OutputPathError(ValueError):
+    """The output path cannot be used (exists without overwrite, or is not writable)."""
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str
+    dims: tuple[str, ...]  # without "time", e.g. ("x",), ("y", "x"), ("point",), ()
+    units: str
+    long_name: str
+    dtype: str = "f8"  # "f8", "i1" (flags), "i4" (counts)
+    coordinates: str | None = None  # CF `coordinates` attribute, e.g. "point_x point_y"
+
+
+@dataclass(frozen=True)
+class Axis:
+    """A fixed (non-time) dimension with its coordinate values."""
+
+    name: str
+    values: np.ndarray
+    units: str
+    long_name: str
+
+
+@dataclass(frozen=True)
+class GroupLayout:
+    path: str  # e.g. "bodies/layer", "contacts/wall", "history"
+    axes: tuple[Axis, ...]
+    variables: tuple[Variable, ...]
+    # time-independent auxiliary coordinates: (name, dim, values, units, long_name)
+    aux: tuple[tuple[str, str, np.ndarray, str, str], ...] = ()
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def _norm_group_path(path: str) -> str:
+    if not isinstance(path, str):
+        raise TypeError(f"group path must be a str, got {type(path).__name__}")
+    parts = [p for p in path.strip("/").split("/")]
+    if not path.strip("/") or any(not p for p in parts):
+        raise ValueError(f"invalid group path {path!r} (the root holds attributes only)")
+    return "/".join(parts)
+
+
+def _attr_value(key: str, value: Any) -> Any:
+    """Convert a Python attribute value into what h5py should store."""
+    if isinstance(value, (bool, np.bool_)):
+        return np.int8(int(value))
+    if isinstance(value, str):
+        return value  # h5py: variable-length UTF-8 string
+    if isinstance(value, (int, np.integer)):
+        return np.int64(value)
+    if isinstance(value, (float, np.floating)):
+        return np.float64(value)
+    raise TypeError(f"attribute {key!r}: unsupported type {type(value).__name__} (str, int, float)")
+
+
+def _plain(value: Any) -> Any:
+    """HDF5 attribute value -> plain Python type."""
+    if isinstance(value, bytes):
+        return value.decode("utf-8", errors="replace")
+    if isinstance(value, np.ndarray):
+        if value.shape == () or value.size == 1:
+            return _plain(value.reshape(-1)[0])
+        return [_plain(v) for v in value.tolist()]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _tile(shape: tuple[int, ...], limit: int = MAX_TILE_ELEMENTS) -> tuple[int, ...]:
+    """Chunk shape for one output time of ``shape``: halve the largest extent until it fits."""
+    tile = [max(1, int(n)) for n in shape]
+    while math.prod(tile) > limit:
+        i = int(np.argmax(tile))
+        tile[i] = (tile[i] + 1) // 2
+    return tuple(tile)
+
+
+def _is_float(dtype: np.dtype) -> bool:
+    return dtype.kind == "f"
+
+
+@dataclass
+class _VarSpec:
+    var: Variable
+    dtype: np.dtype
+    shape: tuple[int, ...]  # fixed-dims shape (one output time)
+
+
+@dataclass
+class _GroupSpec:
+    path: str
+    layout: GroupLayout
+    variables: dict[str, _VarSpec]
+
+
+def _validate(groups: Sequence[GroupLayout]) -> list[_GroupSpec]:
+    specs: list[_GroupSpec] = []
+    paths: list[str] = []
+    for g in groups:
+        if not isinstance(g, GroupLayout):
+            raise TypeError(f"expected GroupLayout, got {type(g).__name__}")
+        path = _norm_group_path(g.path)
+        if path in paths:
+            raise ValueError(f"group {path!r} declared twice")
+        for other in paths:
+            if other.startswith(path + "/") or path.startswith(other + "/"):
+                raise ValueError(
+                    f"groups {other!r} and {path!r} are nested: a group with its own 'time' "
+                    "cannot contain another one (xarray would refuse to align them)"
+                )
+        paths.append(path)
+
+        names: set[str] = {TIME}
+        sizes: dict[str, int] = {}
+        for ax in g.axes:
+            if ax.name in names:
+                raise ValueError(f"group {path!r}: name {ax.name!r} used twice (or reserved)")
+            values = np.asarray(ax.values)
+            if values.ndim != 1 or values.size == 0:
+                raise ValueError(
+                    f"group {path!r}: axis {ax.name!r} needs a non-empty 1-D array of values"
+                )
+            names.add(ax.name)
+            sizes[ax.name] = int(values.size)
+        for aux in g.aux:
+            if len(aux) != 5:
+                raise ValueError(f"group {path!r}: aux entries are (name, dim, values, units, long_name)")
+            name, dim, values, _, _ = aux
+            if name in names:
+                raise ValueError(f"group {path!r}: name {name!r} used twice (or reserved)")
+            if dim not in sizes:
+                raise ValueError(f"group {path!r}: aux coordinate {name!r} on unknown dim {dim!r}")
+            values = np.asarray(values)
+            if values.shape != (sizes[dim],):
+                raise ValueError(
+                    f"group {path!r}: aux coordinate {name!r} has shape {values.shape}, "
+                    f"dim {dim!r} has length {sizes[dim]}"
+                )
+            names.add(name)
+        coord_names = set(names)
+
+        vspecs: dict[str, _VarSpec] = {}
+        for v in g.variables:
+            if v.name in names:
+                raise ValueError(f"group {path!r}: name {v.name!r} used twice (or reserved)")
+            if TIME in v.dims:
+                raise ValueError(f"group {path!r}: variable {v.name!r}: dims exclude 'time'")
+            if len(set(v.dims)) != len(v.dims):
+                raise ValueError(f"group {path!r}: variable {v.name!r} repeats a dim: {v.dims}")
+            for d in v.dims:
+                if d not in sizes:
+                    raise ValueError(
+                        f"group {path!r}: variable {v.name!r} uses dim {d!r}, which is not "
+                        f"an axis of the group (axes: {sorted(sizes)})"
+                    )
+            dtype = np.dtype(v.dtype)
+            if dtype.kind not in "fiu":
+                raise ValueError(f"group {path!r}: variable {v.name!r}: unsupported dtype {v.dtype!r}")
+            if v.coordinates:
+                for c in v.coordinates.split():
+                    if c not in coord_names:
+                        raise ValueError(
+                            f"group {path!r}: variable {v.name!r} names coordinate {c!r}, "
+                            "which is neither an axis nor an aux coordinate of the group"
+                        )
+            names.add(v.name)
+            vspecs[v.name] = _VarSpec(v, dtype, tuple(sizes[d] for d in v.dims))
+        specs.append(_GroupSpec(path, g, vspecs))
+    if not specs:
+        raise ValueError("no output groups declared")
+    return specs
+
+
+# --------------------------------------------------------------------------- writer
+
+
+class RunWriter:
+    """Streams one run into an HDF5/netCDF-4 file, one output time per :meth:`write`."""
+
+    def __init__(
+        self,
+        path: str | os.PathLike[str],
+        groups: Sequence[GroupLayout],
+        attrs: Mapping[str, str | int | float],
+        compression: str = "none",
+    ) -> None:
+        if compression not in COMPRESSIONS:
+            raise ValueError(f"compression must be one of {COMPRESSIONS}, got {compression!r}")
+        self.path = Path(path)
+        self.compression = compression
+        self._specs = _validate(groups)
+        root_attrs = {"Conventions": "CF-1.10"}
+        root_attrs.update(dict(attrs))
+        root_attrs.setdefault("status", "running")
+        root_attrs.setdefault("status_message", "")
+        converted = {k: _attr_value(k, v) for k, v in root_attrs.items()}
+
+        self._n = 0
+        self._last_time = -math.inf
+        self._closed = False
+        self._broken: str | None = None
+        self._file: h5py.File | None = None
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        if self.path.exists() or self.path.is_symlink():
+            self.path.unlink()  # a new inode: a reader of an old file keeps its own
+        f = h5py.File(self.path, "w-", libver=LIBVER, track_order=True)
+        self._file = f
+        try:
+            for k, v in converted.items():
+                f.attrs[k] = v
+            self._ds: dict[str, dict[str, h5py.Dataset]] = {}
+            self._time: dict[str, h5py.Dataset] = {}
+            dimid = 0
+            for spec in self._specs:
+                dimid = self._declare_group(f, spec, dimid)
+            f.flush()
+            f.swmr_mode = True
+            f.flush()
+        except BaseException:
+            self._closed = True
+            self._file = None
+            f.close()
+            raise
+
+    # -- declaration
+
+    @staticmethod
+    def _group(f: h5py.File, path: str) -> h5py.Group:
+        g: h5py.Group = f
+        for part in path.split("/"):
+            g = g[part] if part in g else g.create_group(part, track_order=True)
+        return g
+
+    @staticmethod
+    def _set_attrs(ds: h5py.Dataset, units: str, long_name: str) -> None:
+        ds.attrs["units"] = str(units)
+        ds.attrs["long_name"] = str(long_name)
+
+    def _declare_group(self, f: h5py.File, spec: _GroupSpec, dimid: int) -> int:
+        g = self._group(f, spec.path)
+        layout = spec.layout
+        scales: dict[str, h5py.Dataset] = {}
+
+        t = g.create_dataset(
+            TIME,
+            shape=(0,),
+            maxshape=(None,),
+            dtype="f8",
+            chunks=(TIME_CHUNK,),
+            fillvalue=np.nan,  # a half-written time reads as NaN, not as 0 s
+            track_order=True,
+        )
+        t.make_scale(TIME)
+        t.attrs["_Netcdf4Dimid"] = np.int32(dimid)
+        dimid += 1
+        self._set_attrs(t, "s", "time")
+        t.attrs["axis"] = "T"
+        scales[TIME] = t
+        self._time[spec.path] = t
+
+        for ax in layout.axes:
+            values = np.asarray(ax.values)
+            if values.dtype.kind == "f":
+                values = values.astype("f8")
+            d = g.create_dataset(ax.name, data=values, track_order=True)
+            d.make_scale(ax.name)
+            d.attrs["_Netcdf4Dimid"] = np.int32(dimid)
+            dimid += 1
+            self._set_attrs(d, ax.units, ax.long_name)
+            scales[ax.name] = d
+
+        for name, dim, values, units, long_name in layout.aux:
+            values = np.asarray(values)
+            if values.dtype.kind == "f":
+                values = values.astype("f8")
+            a = g.create_dataset(name, data=values, track_order=True)
+            a.dims[0].attach_scale(scales[dim])
+            self._set_attrs(a, units, long_name)
+
+        dsets: dict[str, h5py.Dataset] = {}
+        for vs in spec.variables.values():
+            v = vs.var
+            n_fixed = math.prod(vs.shape)
+            tile = _tile(vs.shape)
+            if n_fixed < SMALL_CHUNK_ELEMENTS:
+                n_t = max(1, min(MAX_TIMES_PER_CHUNK, SMALL_CHUNK_ELEMENTS // max(1, n_fixed)))
+            else:
+                n_t = 1
+            kw: dict[str, Any] = {}
+            if self.compression == "deflate":
+                kw.update(compression="gzip", compression_opts=1, shuffle=True)
+            if _is_float(vs.dtype):
+                kw["fillvalue"] = np.nan
+            ds = g.create_dataset(
+                v.name,
+                shape=(0, *vs.shape),
+                maxshape=(None, *vs.shape),
+                dtype=vs.dtype,
+                chunks=(n_t, *tile),
+                track_order=True,
+                **kw,
+            )
+            if _is_float(vs.dtype):
+                ds.attrs["_FillValue"] = np.array([np.nan], dtype=vs.dtype)
+            self._set_attrs(ds, v.units, v.long_name)
+            if v.coordinates:
+                ds.attrs["coordinates"] = v.coordinates
+            for axis, dim in enumerate((TIME, *v.dims)):
+                ds.dims[axis].attach_scale(scales[dim])
+            dsets[v.name] = ds
+        self._ds[spec.path] = dsets
+        return dimid
+
+    # -- writing
+
+    @property
+    def n_written(self) -> int:
+        """Number of output times written (and flushed)."""
+        return self._n
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    def _check_frames(
+        self, frames: Mapping[str, Mapping[str, Any]]
+    ) -> dict[str, dict[str, np.ndarray]]:
+        given = {_norm_group_path(k): v for k, v in frames.items()}
+        expected = {s.path for s in self._specs}
+        unknown = sorted(set(given) - expected)
+        if unknown:
+            raise KeyError(f"frames for undeclared group(s) {unknown}")
+        out: dict[str, dict[str, np.ndarray]] = {}
+        for spec in self._specs:
+            if spec.path not in given:
+                raise KeyError(f"frames lack group {spec.path!r}")
+            gf = given[spec.path]
+            extra = sorted(set(gf) - set(spec.variables))
+            if extra:
+                raise KeyError(f"group {spec.path!r}: undeclared variable(s) {extra}")
+            arrays: dict[str, np.ndarray] = {}
+            for name, vs in spec.variables.items():
+                if name not in gf:
+                    raise KeyError(f"group {spec.path!r}: frame lacks variable {name!r}")
+                a = np.asarray(gf[name])
+                if a.shape != vs.shape:
+                    raise ValueError(
+                        f"{spec.path}/{name}: shape {a.shape}, expected {vs.shape} "
+                        f"(dims {vs.var.dims})"
+                    )
+                if vs.dtype.kind in "iu":
+                    if a.dtype.kind not in "biu":
+                        raise TypeError(
+                            f"{spec.path}/{name}: integer variable ({vs.dtype}) given {a.dtype} values"
+                        )
+                    if a.size and a.dtype.kind != "b":
+                        info = np.iinfo(vs.dtype)
+                        lo, hi = a.min(), a.max()
+                        if lo < info.min or hi > info.max:
+                            raise ValueError(
+                                f"{spec.path}/{name}: values [{lo}, {hi}] do not fit {vs.dtype}"
+                            )
+                elif a.dtype.kind not in "biuf":
+                    raise TypeError(f"{spec.path}/{name}: cannot store {a.dtype} as {vs.dtype}")
+                arrays[name] = a.astype(vs.dtype, copy=False)
+            out[spec.path] = arrays
+        return out
+
+    def write(self, time: float, frames: Mapping[str, Mapping[str, Any]]) -> None:
+        """Append one output time to every group, then flush.
+
+        ``frames[group_path][var_name]`` is an array of the variable's fixed-dims shape
+        (a scalar for dims ``()``). Every declared group and variable must be given (and
+        nothing else); ``time`` must be finite and increase strictly. All checks are done
+        before anything is written, so a rejected frame leaves the file untouched.
+        """
+        if self._closed or self._file is None:
+            raise RuntimeError(f"{self.path}: writer is closed")
+        if self._broken is not None:
+            raise RuntimeError(f"{self.path}: an earlier write failed ({self._broken})")
+        t = float(time)
+        if not math.isfinite(t):
+            raise ValueError(f"output time must be finite, got {time!r}")
+        if t <= self._last_time:
+            raise ValueError(f"output time {t!r} does not follow the previous one ({self._last_time!r})")
+        arrays = self._check_frames(frames)
+
+        i = self._n
+        try:
+            for spec in self._specs:
+                for name, a in arrays[spec.path].items():
+                    ds = self._ds[spec.path][name]
+                    ds.resize(i + 1, axis=0)
+                    ds[i] = a
+                tds = self._time[spec.path]
+                tds.resize((i + 1,))
+                tds[i] = t
+            self._file.flush()
+        except BaseException as exc:
+            self._broken = f"{type(exc).__name__}: {exc}"
+            raise
+        self._n = i + 1
+        self._last_time = t
+
+    # -- closing
+
+    def close(self, status: str, status_message: str = "", **final_attrs: str | int | float) -> None:
+        """End SWMR, close, then reopen ``r+`` to set ``status``, ``status_message`` and
+        ``final_attrs`` (e.g. ``steps``, ``wall_time_s``) on the root. Idempotent: a second
+        call does nothing."""
+        if self._closed:
+            return
+        attrs = {"status": str(status), "status_message": str(status_message)}
+        attrs.update(final_attrs)
+        converted = {k: _attr_value(k, v) for k, v in attrs.items()}
+        self._closed = True
+        f, self._file = self._file, None
+        if f is not None:
+            try:
+                if self._broken is None:
+                    f.flush()
+            finally:
+                f.close()
+        with h5py.File(self.path, "r+", libver=LIBVER) as f2:
+            for k, v in converted.items():
+                if k in f2.attrs and type(_plain(f2.attrs[k])) is type(_plain(v)):
+                    f2.attrs.modify(k, v)  # in place: keeps the attribute order
+                else:
+                    if k in f2.attrs:
+                        del f2.attrs[k]  # the type changes (e.g. an int becoming a float)
+                    f2.attrs[k] = v
+
+    def __enter__(self) -> RunWriter:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        if self._closed:
+            return False
+        if exc_type is None:
+            self.close("completed")
+            return False
+        message = f"{exc_type.__name__}: {exc}" if str(exc) else exc_type.__name__
+        try:
+            self.close("failed", message)
+        except Exception as close_exc:  # never hide the run's own exception
+            warnings.warn(f"{self.path}: could not record status 'failed': {close_exc}", stacklevel=2)
+        return False
+
+    def __repr__(self) -> str:
+        state = "closed" if self._closed else "open"
+        return f"RunWriter({str(self.path)!r}, {len(self._specs)} groups, {self._n} written, {state})"
+
+
+# --------------------------------------------------------------------------- paths
+
+
+def check_output_path(path: str | os.PathLike[str], overwrite: bool) -> None:
+    """Fail early (before a run) if ``path`` cannot receive the run file.
+
+    Raises :class:`OutputPathError` if the file exists and ``overwrite`` is false, if the
+    path is a directory, or if its directory cannot be created or written (checked by
+    creating and deleting a temporary file there). Creates missing parent directories.
+    """
+    p = Path(path)
+    if p.is_dir():
+        raise OutputPathError(f"output path {str(p)!r} is a directory, not a file")
+    if (p.exists() or p.is_symlink()) and not overwrite:
+        raise OutputPathError(
+            f"output file {str(p)!r} already exists; choose another path or allow overwriting"
+        )
+    parent = p.parent
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputPathError(
+            f"cannot create the output directory {str(parent)!r}: {exc.strerror or exc}"
+        ) from exc
+    try:
+        fd, tmp = tempfile.mkstemp(dir=parent, prefix=".simcontact-write-test-")
+    except OSError as exc:
+        raise OutputPathError(
+            f"cannot write in the output directory {str(parent)!r}: {exc.strerror or exc}"
+        ) from exc
+    os.close(fd)
+    os.unlink(tmp)
+
+
+# --------------------------------------------------------------------------- reading
+
+
+def _time_lengths(f: h5py.File) -> dict[str, int]:
+    """For each group with a ``time`` scale: the length every time variable really has."""
+    lengths: dict[str, int] = {}
+
+    def visit(name: str, obj: Any) -> None:
+        if isinstance(obj, h5py.Group) and TIME in obj and isinstance(obj[TIME], h5py.Dataset):
+            t = obj[TIME]
+            n = t.shape[0]
+            for item in obj.values():
+                if (
+                    isinstance(item, h5py.Dataset)
+                    and item.ndim >= 1
+                    and item.maxshape[0] is None
+                ):
+                    n = min(n, item.shape[0])
+            lengths[name] = n
+
+    f.visititems(visit)
+    return lengths
+
+
+def open_run(path: str | os.PathLike[str], **kwargs: Any) -> xarray.DataTree:
+    """Open a run file as an ``xarray.DataTree`` (lazily, engine ``h5netcdf``).
+
+    Works on finished runs, on runs still being written and on runs killed mid-write
+    (the file is opened as a SWMR reader). A group whose variables are not all as long as
+    each other (a write cut short) is trimmed to the output times complete in every
+    variable. Extra keyword arguments go to ``xarray.open_datatree``.
+    """
+    import xarray as xr
+
+    p = Path(path)
+    with h5py.File(p, "r", swmr=True) as f:
+        lengths = _time_lengths(f)
+    kwargs.setdefault("engine", "h5netcdf")
+    kwargs.setdefault("decode_timedelta", False)
+    driver_kwds = dict(kwargs.pop("driver_kwds", None) or {})
+    driver_kwds.setdefault("swmr", True)
+    tree = xr.open_datatree(p, driver_kwds=driver_kwds, **kwargs)
+
+    to_trim: dict[str, int] = {}
+    for g, n in lengths.items():
+        try:
+            node = tree[g]
+        except KeyError:
+            continue
+        if TIME in node.dims and node.sizes[TIME] > n:
+            to_trim[g] = n
+    if not to_trim:
+        return tree
+    datasets = {}
+    for node in tree.subtree:
+        ds = node.to_dataset(inherit=False)
+        rel = node.relative_to(tree)
+        key = "/" if rel == "." else "/" + rel
+        if rel in to_trim:
+            ds = ds.isel({TIME: slice(0, to_trim[rel])})
+        datasets[key] = ds
+    trimmed = xr.DataTree.from_dict(datasets)
+    trimmed.set_close(tree.close)
+    return trimmed
+
+
+def read_status(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Root attributes (``status``, ``status_message``, ``steps``, ...) as plain Python
+    types. Works on finished runs, running ones and killed ones."""
+    with h5py.File(Path(path), "r", swmr=True) as f:
+        return {k: _plain(v) for k, v in f.attrs.items()}

@@ -1,0 +1,69 @@
+"""Consistency checks across a scenario's tables, run before any computing starts.
+
+Each problem is one line that starts with the dotted key it is about.
+"""
+
+from __future__ import annotations
+
+from .models import SIDES_1D, SIDES_2D, Layer, PlaneDie, Scenario
+
+# A die may touch the body at t = 0; overlapping it by more than this fraction of a cell is refused.
+OVERLAP_TOLERANCE_CELLS = 1e-3
+
+
+def check_scene(s: Scenario) -> list[str]:
+    """All cross-table problems of ``s`` (empty when the scene can be built)."""
+    problems: list[str] = []
+    kinds = {type(b) for b in s.bodies.values()}
+    if len(kinds) > 1:
+        problems.append("bodies: 1D layers and 2D blocks cannot be mixed in one scenario")
+        return problems
+    for name, body in s.bodies.items():
+        if body.material not in s.materials:
+            problems.append(f"bodies.{name}.material: unknown material {body.material!r} "
+                            f"(materials: {', '.join(s.materials)})")
+    claimed: dict[tuple[str, str], str] = {}
+    for cname, c in s.contacts.items():
+        key = f"contacts.{cname}"
+        body = s.bodies.get(c.body)
+        if body is None:
+            problems.append(f"{key}.body: unknown body {c.body!r} (bodies: {', '.join(s.bodies)})")
+            continue
+        sides = SIDES_1D if isinstance(body, Layer) else SIDES_2D
+        if c.side not in sides:
+            problems.append(f"{key}.side: {c.side!r} is not a side of a {body.kind} (allowed: {', '.join(sides)})")
+            continue
+        if (c.body, c.side) in claimed:
+            problems.append(f"{key}.side: {c.body}.{c.side} is already the contact side of "
+                            f"contacts.{claimed[(c.body, c.side)]}")
+        claimed[(c.body, c.side)] = cname
+        if c.side in body.sides:
+            problems.append(f"{key}.side: bodies.{c.body}.sides.{c.side} also sets a boundary condition; "
+                            "a contact side takes none (it is free while the gap is open)")
+        die = s.dies.get(c.die)
+        if die is None:
+            problems.append(f"{key}.die: unknown die {c.die!r} (dies: {', '.join(s.dies) or 'none declared'})")
+            continue
+        if isinstance(body, Layer) != isinstance(die, PlaneDie):
+            allowed = "plane" if isinstance(body, Layer) else "half_plane, circle, polygon"
+            problems.append(f"dies.{c.die}.kind: a {body.kind} needs a die of kind {allowed}, got {die.kind!r}")
+            continue
+        if isinstance(body, Layer):
+            problems += _check_layer_die(key, c.side, body, c.die, die)
+    return problems
+
+
+def _check_layer_die(key: str, side: str, body: Layer, die_name: str, die: PlaneDie) -> list[str]:
+    """The wall must not overlap the layer at t = 0 (beyond a small fraction of a cell)."""
+    tol = OVERLAP_TOLERANCE_CELLS * body.thickness / body.cells
+    left, right = body.position, body.position + body.thickness
+    if side == "right" and die.position < right - tol:
+        return [f"dies.{die_name}.position: {die.position} m overlaps the layer, whose right face is at "
+                f"{right} m (allowed: >= {right} m)"]
+    if side == "left" and die.position > left + tol:
+        return [f"dies.{die_name}.position: {die.position} m overlaps the layer, whose left face is at "
+                f"{left} m (allowed: <= {left} m)"]
+    return []
+
+
+__all__ = ["check_scene"]

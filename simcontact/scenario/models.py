@@ -1,0 +1,304 @@
+"""Pydantic models of a simcontact scenario (the TOML file, validated).
+
+Every field states its unit in ``json_schema_extra["unit"]``; the README's key table is
+generated from these models (``simcontact keys``), so the two cannot drift apart.
+All models are frozen and refuse unknown keys.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+# The first-order Godunov scheme (1D, and 2D dimensionally split) is stable up to CFL 1.
+CFL_LIMIT = 1.0
+
+
+def _unit(unit: str) -> dict:
+    return {"unit": unit}
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, use_enum_values=True)
+
+
+# --------------------------------------------------------------------------- materials
+class Material(_Model):
+    """Isotropic elastic or elastic–ideally-plastic (von Mises) material."""
+
+    density: float = Field(gt=0, description="mass density", json_schema_extra=_unit("kg/m^3"))
+    youngs_modulus: float | None = Field(
+        default=None, gt=0, description="Young's modulus E (give E and nu, or the Lame constants)",
+        json_schema_extra=_unit("Pa"))
+    poissons_ratio: float | None = Field(
+        default=None, gt=-1.0, lt=0.5, description="Poisson's ratio nu, in (-1, 0.5)",
+        json_schema_extra=_unit("1"))
+    lame_lambda: float | None = Field(
+        default=None, description="first Lame constant lambda (with lame_mu, instead of E and nu)",
+        json_schema_extra=_unit("Pa"))
+    lame_mu: float | None = Field(
+        default=None, gt=0, description="shear modulus mu (with lame_lambda, instead of E and nu)",
+        json_schema_extra=_unit("Pa"))
+    yield_stress: float | None = Field(
+        default=None, gt=0,
+        description="von Mises yield stress Y; absent = purely elastic (no plastic correction stage)",
+        json_schema_extra=_unit("Pa"))
+
+    @model_validator(mode="after")
+    def _one_parametrisation(self) -> "Material":
+        en = (self.youngs_modulus is not None, self.poissons_ratio is not None)
+        lm = (self.lame_lambda is not None, self.lame_mu is not None)
+        if all(en) and not any(lm):
+            return self
+        if all(lm) and not any(en):
+            if self.lame_lambda + 2.0 * self.lame_mu / 3.0 <= 0:
+                raise ValueError("lame_lambda + 2 lame_mu / 3 (the bulk modulus) must be > 0")
+            return self
+        raise ValueError(
+            "give either youngs_modulus and poissons_ratio, or lame_lambda and lame_mu")
+
+    @property
+    def lam(self) -> float:
+        """First Lame constant, Pa."""
+        if self.lame_lambda is not None:
+            return self.lame_lambda
+        e, nu = self.youngs_modulus, self.poissons_ratio
+        return e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu))
+
+    @property
+    def mu(self) -> float:
+        """Shear modulus, Pa."""
+        if self.lame_mu is not None:
+            return self.lame_mu
+        return self.youngs_modulus / (2.0 * (1.0 + self.poissons_ratio))
+
+    @property
+    def c1(self) -> float:
+        """Longitudinal (P) wave speed, m/s."""
+        return math.sqrt((self.lam + 2.0 * self.mu) / self.density)
+
+    @property
+    def c2(self) -> float:
+        """Shear (S) wave speed, m/s."""
+        return math.sqrt(self.mu / self.density)
+
+    @property
+    def z1(self) -> float:
+        """Longitudinal impedance rho c1, Pa s/m."""
+        return self.density * self.c1
+
+    @property
+    def z2(self) -> float:
+        """Shear impedance rho c2, Pa s/m."""
+        return self.density * self.c2
+
+
+# --------------------------------------------------------------------------- boundaries
+class FreeSide(_Model):
+    """Traction-free side (sigma.n = 0)."""
+
+    kind: Literal["free"] = "free"
+
+
+class VelocitySide(_Model):
+    """Prescribed velocity, ramped linearly from 0 over ``ramp_time`` when it is > 0."""
+
+    kind: Literal["velocity"]
+    velocity: tuple[float, float] = Field(
+        description="prescribed velocity [x, y] of the side", json_schema_extra=_unit("m/s"))
+    ramp_time: float = Field(default=0.0, ge=0, description="linear ramp from zero, 0 = at once",
+                             json_schema_extra=_unit("s"))
+
+
+class TractionSide(_Model):
+    """Prescribed traction sigma.n, ramped linearly from 0 over ``ramp_time`` when it is > 0."""
+
+    kind: Literal["traction"]
+    traction: tuple[float, float] = Field(
+        description="prescribed traction sigma.n [x, y] (outward normal n; pressure p is -p n)",
+        json_schema_extra=_unit("Pa"))
+    ramp_time: float = Field(default=0.0, ge=0, description="linear ramp from zero, 0 = at once",
+                             json_schema_extra=_unit("s"))
+
+
+class SymmetrySide(_Model):
+    """Plane of symmetry: zero normal velocity and zero shear traction."""
+
+    kind: Literal["symmetry"]
+
+
+SideCondition = Annotated[
+    Union[FreeSide, VelocitySide, TractionSide, SymmetrySide], Field(discriminator="kind")]
+
+SIDES_1D = ("left", "right")
+SIDES_2D = ("left", "right", "bottom", "top")
+
+
+# --------------------------------------------------------------------------- bodies
+class Layer(_Model):
+    """1D body: a layer of thickness ``thickness`` along x, uniform across y and z.
+
+    Plane waves along x; x is the layer's normal direction, y its tangential direction.
+    """
+
+    kind: Literal["layer"]
+    material: str = Field(description="name of a [materials.*] table")
+    thickness: float = Field(gt=0, description="layer thickness H", json_schema_extra=_unit("m"))
+    cells: int = Field(ge=2, description="number of cells across the thickness")
+    position: float = Field(default=0.0, description="x of the left face",
+                            json_schema_extra=_unit("m"))
+    initial_velocity: tuple[float, float] = Field(
+        default=(0.0, 0.0), description="initial velocity [normal (x), tangential (y)]",
+        json_schema_extra=_unit("m/s"))
+    sides: dict[Literal["left", "right"], SideCondition] = Field(
+        default_factory=dict,
+        description="boundary condition per side (left, right); default free; a side named by a "
+                    "contact must not have one")
+
+
+class Block(_Model):
+    """2D plane-strain rectangular body on a structured grid."""
+
+    kind: Literal["block"]
+    material: str = Field(description="name of a [materials.*] table")
+    width: float = Field(gt=0, description="extent along x", json_schema_extra=_unit("m"))
+    height: float = Field(gt=0, description="extent along y", json_schema_extra=_unit("m"))
+    cells: tuple[int, int] = Field(description="cells [nx, ny], each >= 2")
+    origin: tuple[float, float] = Field(default=(0.0, 0.0), description="lower-left corner [x, y]",
+                                        json_schema_extra=_unit("m"))
+    initial_velocity: tuple[float, float] = Field(
+        default=(0.0, 0.0), description="initial velocity [x, y]", json_schema_extra=_unit("m/s"))
+    sides: dict[Literal["left", "right", "bottom", "top"], SideCondition] = Field(
+        default_factory=dict,
+        description="boundary condition per side (left, right, bottom, top); default free")
+
+    @model_validator(mode="after")
+    def _cells(self) -> "Block":
+        if min(self.cells) < 2:
+            raise ValueError(f"cells must be >= 2 in each direction, got {list(self.cells)}")
+        return self
+
+
+Body = Annotated[Union[Layer, Block], Field(discriminator="kind")]
+
+
+# --------------------------------------------------------------------------- dies
+class Motion(_Model):
+    """Prescribed rigid motion of a die: translation and rotation about ``center``."""
+
+    velocity: tuple[float, float] = Field(default=(0.0, 0.0), description="translation velocity",
+                                          json_schema_extra=_unit("m/s"))
+    angular_velocity: float = Field(default=0.0, description="rotation rate about center (2D)",
+                                    json_schema_extra=_unit("rad/s"))
+    center: tuple[float, float] | None = Field(
+        default=None, description="centre of rotation; default the die's own centre (2D)",
+        json_schema_extra=_unit("m"))
+
+
+class PlaneDie(_Model):
+    """1D rigid wall: the plane x = position; it lies on the side of the body its contact names."""
+
+    kind: Literal["plane"]
+    position: float = Field(description="x of the wall surface at t = 0", json_schema_extra=_unit("m"))
+    motion: Motion = Field(default_factory=Motion, description="prescribed motion")
+
+
+class HalfPlaneDie(_Model):
+    """2D rigid half-plane {x : (x - point).normal <= 0}; ``normal`` points out of the die."""
+
+    kind: Literal["half_plane"]
+    point: tuple[float, float] = Field(description="a point of the surface", json_schema_extra=_unit("m"))
+    normal: tuple[float, float] = Field(description="outward normal of the die (towards the body)")
+    motion: Motion = Field(default_factory=Motion, description="prescribed motion")
+
+
+class CircleDie(_Model):
+    """2D rigid cylinder (circle in plane strain)."""
+
+    kind: Literal["circle"]
+    center: tuple[float, float] = Field(description="centre at t = 0", json_schema_extra=_unit("m"))
+    radius: float = Field(gt=0, description="radius", json_schema_extra=_unit("m"))
+    motion: Motion = Field(default_factory=Motion, description="prescribed motion")
+
+
+class PolygonDie(_Model):
+    """2D rigid convex polygon, vertices counter-clockwise (corners allowed)."""
+
+    kind: Literal["polygon"]
+    vertices: list[tuple[float, float]] = Field(min_length=3, description="vertices, counter-clockwise",
+                                                json_schema_extra=_unit("m"))
+    motion: Motion = Field(default_factory=Motion, description="prescribed motion")
+
+
+Die = Annotated[Union[PlaneDie, HalfPlaneDie, CircleDie, PolygonDie], Field(discriminator="kind")]
+
+
+# --------------------------------------------------------------------------- contacts
+class DieContact(_Model):
+    """A side of a body that may touch a rigid die, with Coulomb friction."""
+
+    body: str = Field(description="name of a [bodies.*] table")
+    side: str = Field(description="side of that body: left, right (1D); bottom, top too (2D)")
+    die: str = Field(description="name of a [dies.*] table")
+    friction: float = Field(default=0.0, ge=0, description="Coulomb friction coefficient f (0 = frictionless)",
+                            json_schema_extra=_unit("1"))
+
+
+# --------------------------------------------------------------------------- solver, output
+class Solver(_Model):
+    """Time stepping and contact-solver settings."""
+
+    cfl: float = Field(default=0.9, gt=0, le=CFL_LIMIT,
+                       description=f"Courant number dt c1_max / dx, in (0, {CFL_LIMIT}]",
+                       json_schema_extra=_unit("1"))
+    order: Literal[1] = Field(default=1, description="order of the Godunov scheme (1)")
+    contact_tolerance: float = Field(default=1e-8, gt=0,
+                                     description="contact accuracy eps: stop when |l^{n+1}-l^n| <= tau eps "
+                                                 "and the successive approximation moves w by <= eps",
+                                     json_schema_extra=_unit("m/s"))
+    uzawa_tau: float | Literal["auto"] = Field(
+        default="auto", description='Uzawa step tau; "auto" = 1.9 alpha / c (the bound is tau < 2 alpha / c)',
+        json_schema_extra=_unit("s/m"))
+    max_outer_iterations: int = Field(default=200, ge=1, description="successive-approximation limit")
+    max_inner_iterations: int = Field(default=2000, ge=1, description="Uzawa iteration limit per outer step")
+    diagonal_sequence: bool = Field(default=False,
+                                    description="the paper's diagonal sequence: k Uzawa iterations in outer step k")
+
+
+class Output(_Model):
+    """Where and how often the run writes its HDF5 file."""
+
+    path: str | None = Field(default=None,
+                             description="output file; default runs/<scenario name>.h5 (relative to the working directory)")
+    every_steps: int | None = Field(default=None, ge=1, description="write every N steps")
+    interval: float | None = Field(default=None, gt=0,
+                                   description="write every interval seconds of simulated time (steps are "
+                                               "shortened to land on it); default end_time/100 when every_steps is unset",
+                                   json_schema_extra=_unit("s"))
+    compression: Literal["none", "deflate"] = Field(default="none", description="HDF5 filter for field data")
+
+    @model_validator(mode="after")
+    def _one_schedule(self) -> "Output":
+        if self.every_steps is not None and self.interval is not None:
+            raise ValueError("give every_steps or interval, not both")
+        return self
+
+
+class Scenario(_Model):
+    """A whole simcontact scenario."""
+
+    name: str | None = Field(default=None, description="scenario name; default the file name without .toml")
+    end_time: float = Field(gt=0, description="simulated time at which the run ends", json_schema_extra=_unit("s"))
+    materials: dict[str, Material] = Field(min_length=1, description="named materials")
+    bodies: dict[str, Body] = Field(min_length=1, description="named bodies")
+    dies: dict[str, Die] = Field(default_factory=dict, description="named rigid dies")
+    contacts: dict[str, DieContact] = Field(default_factory=dict, description="named contacts")
+    solver: Solver = Field(default_factory=Solver, description="solver settings")
+    output: Output = Field(default_factory=Output, description="output settings")
+
+    @property
+    def dimension(self) -> int:
+        """Space dimension of the scene (1 for layers, 2 for blocks)."""
+        return 1 if isinstance(next(iter(self.bodies.values())), Layer) else 2

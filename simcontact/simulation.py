@@ -1,0 +1,175 @@
+"""Simulation: bodies + the stages of the plan + the time-step loop.
+
+One step from ``t`` to ``t + dt``::
+
+    for axis in (x, y):                     # y only in 2D
+        boundary stages of that axis        # boundary contract: face state -> w, t
+        interior sweep of every body        # Godunov, fluxes from the boundary faces
+    post stages                             # plastic correction, displacement
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .bodies import GridBody
+from .geometry.rigid_die import RigidDie
+from .kernels.diagnostics import energies, first_nonfinite
+from .plan import Plan
+from .scenario.models import Scenario
+from .stages.base import Stage
+from .stages.boundaries import FreeSurface, PrescribedTraction, PrescribedVelocity, Symmetry
+from .stages.die_contact import DieContact
+from .stages.elastic import Displacement, ElasticUpdate
+from .stages.plastic import PlasticCorrection
+from .state import NAMES
+
+
+class NonFiniteState(RuntimeError):
+    """A body's state holds NaN or inf: the run stops and says where."""
+
+
+@dataclass
+class HistoryRow:
+    kinetic_energy: float
+    strain_energy: float
+    plastic_work: float
+    friction_work: float
+    external_work: float
+    contact_force_x: float
+    contact_force_y: float
+    max_iterations: int
+    unconverged_solves: int
+
+
+def _side_of(target: str) -> tuple[str, str]:
+    parts = target.split(".")  # bodies.<name>.sides.<side>
+    return parts[1], parts[3]
+
+
+class Simulation:
+    """The model state and the stages that advance it."""
+
+    def __init__(self, scenario: Scenario, plan: Plan):
+        self.scenario = scenario
+        self.plan = plan
+        self.bodies = {name: GridBody.from_model(name, b, scenario.materials[b.material])
+                       for name, b in scenario.bodies.items()}
+        self.t = 0.0
+        self.step = 0
+        self.boundary: dict[str, list[Stage]] = {"x": [], "y": []}
+        self.sweeps: list[ElasticUpdate] = []
+        self.post: list[Stage] = []
+        self.contacts: dict[str, DieContact] = {}
+        self.plastic: dict[str, PlasticCorrection] = {}
+        self._build()
+        self.axes = ("x",) if scenario.dimension == 1 else ("x", "y")
+        c1_max = max(b.material.c1 for b in self.bodies.values())
+        self.dt_max = scenario.solver.cfl * min(b.min_spacing for b in self.bodies.values()) / c1_max
+        self.initial_energy = sum(self._energies(b) for b in self.bodies.values())
+
+    # ------------------------------------------------------------------ building
+    def _build(self) -> None:
+        s = self.scenario
+        for e in self.plan.entries:
+            if e.stage == "elastic_update":
+                self.sweeps.append(ElasticUpdate(e.target, self.bodies[e.target.split(".")[1]]))
+            elif e.stage in ("free_surface", "symmetry", "prescribed_velocity", "prescribed_traction"):
+                bname, side = _side_of(e.target)
+                body = self.bodies[bname]
+                cond = s.bodies[bname].sides.get(side)
+                if e.stage == "free_surface":
+                    stage = FreeSurface(e.target, body, side)
+                elif e.stage == "symmetry":
+                    stage = Symmetry(e.target, body, side)
+                elif e.stage == "prescribed_velocity":
+                    stage = PrescribedVelocity(e.target, body, side, cond.velocity, cond.ramp_time)
+                else:
+                    stage = PrescribedTraction(e.target, body, side, cond.traction, cond.ramp_time)
+                self.boundary[stage.phase].append(stage)
+            elif e.stage == "die_contact":
+                cname = e.target.split(".")[1]
+                c = s.contacts[cname]
+                friction = c.friction if self.plan.has("coulomb_friction", e.target) else None
+                die = RigidDie(s.dies[c.die], facing_side=c.side)
+                stage = DieContact(e.target, self.bodies[c.body], c.side, die, friction, s.solver)
+                self.contacts[cname] = stage
+                self.boundary[stage.phase].append(stage)
+            elif e.stage == "plastic_correction":
+                bname = e.target.split(".")[1]
+                stage = PlasticCorrection(e.target, self.bodies[bname])
+                self.plastic[bname] = stage
+                self.post.append(stage)
+            elif e.stage == "displacement":
+                self.post.append(Displacement(e.target, self.bodies[e.target.split(".")[1]]))
+            elif e.stage == "coulomb_friction":
+                continue  # realised by the die-contact stage's kernel choice
+            else:  # pragma: no cover - the plan only names known stages
+                raise ValueError(f"no builder for stage {e.stage!r}")
+
+    # ------------------------------------------------------------------ stepping
+    def advance(self, dt: float) -> None:
+        """One time step of length ``dt`` (s)."""
+        t = self.t
+        for axis in self.axes:
+            for stage in self.boundary[axis]:
+                stage.apply(t, dt)
+            for sweep in self.sweeps:
+                if axis in sweep.axes:
+                    sweep.sweep(axis, dt)
+        for stage in self.post:
+            stage.apply(t, dt)
+        self.step += 1
+        self.t = t + dt
+
+    def check_finite(self) -> None:
+        """Raise :class:`NonFiniteState` naming step, time, body and cell of the first NaN/inf."""
+        for name, b in self.bodies.items():
+            comp, cell = first_nonfinite(b.flat)
+            if comp >= 0:
+                j, i = divmod(int(cell), b.nx)
+                where = f"cell {i}" if b.dimension == 1 else f"cell (x={i}, y={j})"
+                raise NonFiniteState(f"non-finite {NAMES[comp]} at step {self.step}, t = {self.t:.6g} s, "
+                                     f"body {name}, {where}")
+
+    # ------------------------------------------------------------------ diagnostics
+    def _energies(self, b: GridBody) -> float:
+        ke, se = energies(b.flat, b.material.density, b.material.lam, b.material.mu, b.cell_volume)
+        return ke + se
+
+    def _work(self, key: str) -> float:
+        stages = [*self.boundary["x"], *self.boundary["y"], *self.post]
+        return sum(st.work.get(key, 0.0) for st in stages)
+
+    def history_row(self) -> HistoryRow:
+        ke = se = 0.0
+        for b in self.bodies.values():
+            k, s_ = energies(b.flat, b.material.density, b.material.lam, b.material.mu, b.cell_volume)
+            ke += k
+            se += s_
+        fx = sum(c.force[0] for c in self.contacts.values())
+        fy = sum(c.force[1] for c in self.contacts.values())
+        return HistoryRow(ke, se, self._work("plastic_work"), self._work("friction_work"),
+                          self._work("external_work"), fx, fy,
+                          max((c.max_iterations for c in self.contacts.values()), default=0),
+                          sum(c.unconverged for c in self.contacts.values()))
+
+    def reset_output_window(self) -> None:
+        """Start a new output interval: yielding flags and iteration maxima restart."""
+        for b in self.bodies.values():
+            b.yielding[...] = 0
+        for c in self.contacts.values():
+            c.max_iterations = 0
+
+    def body_fields(self, name: str) -> dict[str, np.ndarray]:
+        b = self.bodies[name]
+        fields = {n: b.q[k] for k, n in enumerate(NAMES)}
+        fields["u1"], fields["u2"] = b.u[0], b.u[1]
+        if name in self.plastic:
+            fields["eps_p"] = b.eps_p
+            fields["yielding"] = b.yielding
+        if b.dimension == 1:
+            fields = {k: v[0] for k, v in fields.items()}
+        return fields

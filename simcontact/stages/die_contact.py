@@ -1,0 +1,88 @@
+"""Rigid-die contact stage: one body side against one die, frictionless or with Coulomb friction."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..bodies import GridBody
+from ..contact.die_contact import die_contact_coulomb, die_contact_frictionless
+from ..geometry.rigid_die import RigidDie
+from ..kernels.boundary import face_state
+from ..scenario.models import Solver
+from .base import Stage
+
+
+class DieContact(Stage):
+    """Solves problem (2.1) at every point of the side, then moves the contact points.
+
+    The gap uses the deformed position ``x + u`` at ``t - dt`` (the start of the step), as
+    in the paper's constraint (1.3). With ``friction is None`` the frictionless kernel is used
+    and no friction code runs.
+    """
+
+    stage = "die_contact"
+
+    def __init__(self, target: str, body: GridBody, side: str, die: RigidDie,
+                 friction: float | None, solver: Solver):
+        super().__init__(target)
+        self.body = body
+        self.side_name = side
+        self.side = body.sides[side]
+        self.phase = "x" if side in ("left", "right") else "y"
+        self.die = die
+        self.friction = friction
+        m = body.material
+        self.z1, self.z2 = m.z1, m.z2
+        n = self.side.x.shape[0]
+        self.n_points = n
+        self.u_face = np.zeros((2, n))  # displacement of the contact points, m
+        self.gap = np.zeros(n)
+        self.n_hat = np.zeros((2, n))
+        self.v_die = np.zeros((2, n))
+        self.pressure = np.zeros(n)
+        self.shear = np.zeros(n)
+        self.slip = np.zeros(n)
+        self.state = np.zeros(n, dtype=np.int8)
+        self.iterations = np.zeros(n, dtype=np.int32)
+        self._x = np.zeros(n)
+        self._y = np.zeros(n)
+        self.force = np.zeros(2)  # force on the body in the last step (N/m^2 in 1D, N/m in 2D)
+        self.max_iterations = 0  # since the last output
+        self.unconverged = 0  # solves that missed the tolerance, whole run
+        self.work = {"friction_work": 0.0, "external_work": 0.0}
+        if friction is None:
+            self._scratch = np.zeros((8, 2))
+        else:
+            self._scratch = np.zeros((12, 2))
+            self._work = np.zeros((8, 2))
+            self._dual = np.zeros((2, n))
+            self.eps = solver.contact_tolerance
+            self.tau = 0.0 if solver.uzawa_tau == "auto" else float(solver.uzawa_tau)
+            self.max_outer = solver.max_outer_iterations
+            self.max_inner = solver.max_inner_iterations
+            self.diagonal = solver.diagonal_sequence
+
+    def apply(self, t: float, dt: float) -> None:
+        s = self.side
+        face_state(self.body.q, s.code, s.face_state_velocity, s.face_state_traction)
+        np.add(s.x, self.u_face[0], out=self._x)
+        np.add(s.y, self.u_face[1], out=self._y)
+        self.die.gaps(self._x, self._y, t, self.gap, self.n_hat, self.v_die)
+        common = (s.face_state_velocity, s.face_state_traction, s.normal[0], s.normal[1],
+                  self.z1, self.z2, self.gap, self.n_hat, self.v_die, dt)
+        if self.friction is None:
+            res = die_contact_frictionless(*common, s.velocity, s.traction, self.pressure, self.shear,
+                                           self.slip, self.state, self.iterations, self._scratch)
+        else:
+            res = die_contact_coulomb(*common, self.friction, self.eps, self.tau, self.max_outer,
+                                      self.max_inner, self.diagonal, s.velocity, s.traction,
+                                      self.pressure, self.shear, self.slip, self.state,
+                                      self.iterations, self._dual, self._scratch, self._work)
+        die_power, friction_power, fx, fy, max_it, unconverged = res
+        self.u_face += dt * s.velocity
+        area = s.face_area
+        self.work["external_work"] += die_power * area * dt
+        self.work["friction_work"] += friction_power * area * dt
+        self.force[0], self.force[1] = fx * area, fy * area
+        self.max_iterations = max(self.max_iterations, max_it)
+        self.unconverged += unconverged
