@@ -387,7 +387,11 @@ def coulomb_residual(A, w_bar, g, h, n_hat, T, r, w_ref, f, w):
 
     The slip threshold ``1e-6 V`` lies well above the solver's stick error
     (``~eps``) so that a stick solution is not judged as slip; a slip smaller
-    than that is not checked for direction.
+    than that is not checked for direction. The direction term is the only
+    ill-conditioned one: a velocity error ``delta`` turns ``s/|s|`` by
+    ``~delta/|s|``, so for a small slip it is ``~(delta/V)(V/|s|)``; compare it
+    with a tolerance that grows like ``V/|s|``. All other terms are
+    ``~delta/V``.
 
     Parameters
     ----------

@@ -51,7 +51,7 @@ Z1 = 4.7e7  # steel-like P impedance, Pa.s/m
 Z2 = 2.5e7  # steel-like S impedance, Pa.s/m
 EPS_REL = 1e-10
 TOL_REL = 1e-8  # = 100 eps, see module docstring
-RES_TOL = 1e-8  # coulomb_residual of a converged solve (dimensionless)
+RES_TOL = 1e-8  # coulomb_residual of a converged solve (dimensionless), see res_tol
 
 
 # --------------------------------------------------------------------------- helpers
@@ -290,6 +290,19 @@ def aligned_die(dim, w_bar, V, gap_rate, f):
     return die_problem(n, n, w_bar, V, gap_rate, f)
 
 
+def res_tol(P, w):
+    """Tolerance for ``coulomb_residual``.
+
+    All its terms are ~(velocity error) / V, i.e. <= TOL_REL, except the slip
+    direction: a velocity error delta turns ``s / |s|`` by ~delta / |s|, so that
+    term is amplified by V / |s| for a small slip (seen on near-stick slips with
+    |s| ~ 2e-4 V). The tolerance follows the same factor.
+    """
+    d = len(P.n_hat)
+    s = np.linalg.norm(((P.T @ P.T.T) @ (w - P.w_ref))[:d])
+    return RES_TOL * (1.0 + P.V / s) if s > 1e-6 * P.V else RES_TOL
+
+
 def check_against(P, w, w_ref_sol):
     assert np.linalg.norm(w - w_ref_sol) <= TOL_REL * P.V, (w, w_ref_sol)
     t, t_or = P.traction(w), P.traction(w_ref_sol)
@@ -377,7 +390,7 @@ def test_aligned_closed_form_cases(name, w_bar, V, gap_rate, f, state):
     w, lam, (outer, inner, conv), gamma = P.solve()
     assert conv
     check_against(P, w, np.concatenate([[v_n], v_tau]))
-    assert P.residual(w) <= RES_TOL
+    assert P.residual(w) <= res_tol(P, w)
     slip = np.linalg.norm(P.T.T @ (w - P.w_ref))
     assert classify_state(gamma, slip, 10 * EPS_REL * P.V) == state
     if state == 0:
@@ -448,7 +461,7 @@ def test_tilted_die_against_oracle(dim, n_problems):
         w, _, (outer, inner, conv), gamma = P.solve()
         assert conv
         check_against(P, w, w_or)
-        assert P.residual(w) <= RES_TOL
+        assert P.residual(w) <= res_tol(P, w)
         slip = np.linalg.norm(P.T.T @ (w - P.w_ref))
         states.append(classify_state(gamma, slip, 10 * EPS_REL * P.V))
         inners.append(inner)
@@ -506,7 +519,7 @@ def test_two_bodies_against_oracle_and_momentum(common_normal):
         w, _, (outer, inner, conv), gamma = P.solve()
         assert conv
         check_against(P, w, w_or)
-        assert P.residual(w) <= RES_TOL
+        assert P.residual(w) <= res_tol(P, w)
         t = P.traction(w)
         # Action = reaction: the traction on body - is minus that on body +.
         assert np.linalg.norm(t[:2] + t[2:]) <= 1e-12 * np.linalg.norm(t[:2]) + 1e-3
@@ -551,7 +564,7 @@ def test_friction_above_contraction_bound(f):
         w, _, (outer, inner, conv), _ = P.solve(max_outer=2000)
         if conv:
             n_conv += 1
-            assert P.residual(w) <= RES_TOL
+            assert P.residual(w) <= res_tol(P, w)
             assert P.w_bar @ P.g >= P.h or abs(w @ P.g - P.h) <= 1e-9 * P.V
     assert n_conv == n_total
 
@@ -570,7 +583,7 @@ def test_relaxation_rescues_oscillating_case(n_face, n_hat, w_bar, V):
     P = die_problem(n_face, n_hat, np.array(w_bar), np.array(V), 0.0, 5.0)
     w, _, (outer, inner, conv), _ = P.solve(max_outer=2000)
     assert conv and outer > 10
-    assert P.residual(w) <= RES_TOL
+    assert P.residual(w) <= res_tol(P, w)
 
 
 def test_nonconvergence_is_reported():
@@ -587,14 +600,14 @@ def test_nonconvergence_is_reported():
 def test_coulomb_residual_flags_wrong_answers():
     P = aligned_die(2, np.array([10.0, 5.0]), np.zeros(2), 0.0, 0.5)  # stick case
     w, *_ = P.solve()
-    assert P.residual(w) <= RES_TOL
+    assert P.residual(w) <= res_tol(P, w)
     w_frictionless = np.array([0.0, 5.0])  # ignores friction: slip with t_tau = 0
     assert P.residual(w_frictionless) > 0.01
     assert P.residual(np.array([1.0, 0.0])) > 0.01  # penetrates
     assert P.residual(np.array([12.0, 5.0])) > 0.01  # adhesion (t_n > 0)
     Ps = aligned_die(2, np.array([10.0, 5.0]), np.zeros(2), 0.0, 0.2)  # slip case
     ws, *_ = Ps.solve()
-    assert Ps.residual(ws) <= RES_TOL
+    assert Ps.residual(ws) <= res_tol(Ps, ws)
     assert Ps.residual(np.array([ws[0], -ws[1]])) > 0.01  # shear along the slip
 
 
@@ -653,7 +666,7 @@ def test_properties_random_die(dim, a_face, b_face, tilt, tilt_dir, w_bar, appro
         assert t_tau @ slip <= 1e-12 * S * np.linalg.norm(slip)  # round-off of A dw
         np.testing.assert_allclose(np.linalg.norm(t_tau), P.f * abs(t_n),
                                    rtol=1e-6, atol=1e-9 * S)
-    assert P.residual(w) <= RES_TOL
+    assert P.residual(w) <= res_tol(P, w)
     assert np.linalg.norm(lam) <= P.r * (1 + 1e-12)  # l in B
     assert gamma == pytest.approx(-t_n, rel=1e-9, abs=1e-9 * S)
     # and the exact answer
@@ -685,5 +698,5 @@ def test_properties_two_bodies(a, tp, tm, vp, vm, gap_rate, f_frac, zratio):
     t_n = t[:2] @ n_hat
     assert t_n <= 1e-12 * S
     assert (w[:2] - w[2:]) @ n_hat <= gap_rate + 1e-12 * P.V  # no interpenetration
-    assert P.residual(w) <= RES_TOL
+    assert P.residual(w) <= res_tol(P, w)
     check_against(P, w, oracle_fixed_point(P))

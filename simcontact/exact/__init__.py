@@ -1,0 +1,1 @@
+"""Exact solutions used as oracles in tests and in accuracy studies."""

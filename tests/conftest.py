@@ -1,0 +1,59 @@
+"""Shared helpers: small scenarios built in code, and a runner that reads the file back."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+
+from simcontact.output.writer import open_run
+from simcontact.runner import run_scenario
+from simcontact.scenario import validate
+
+STEEL = {"density": 7850.0, "youngs_modulus": 210.0e9, "poissons_ratio": 0.3}
+
+
+def deep_update(base: dict, extra: dict) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in extra.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = deep_update(out[k], v)
+        else:
+            out[k] = v
+    return out
+
+
+def layer_data(cells=100, cfl=1.0, friction=0.1, vn0=10.0, vt0=5.0, thickness=0.01, material=None,
+               end_contact_times=1.5, every_steps=1, **extra) -> dict:
+    """The paper's layer test as a raw scenario table (wall on the right, touching at t = 0)."""
+    mat = dict(material or STEEL)
+    import math
+    lam = mat["youngs_modulus"] * mat["poissons_ratio"] / ((1 + mat["poissons_ratio"]) * (1 - 2 * mat["poissons_ratio"]))
+    mu = mat["youngs_modulus"] / (2 * (1 + mat["poissons_ratio"]))
+    c1 = math.sqrt((lam + 2 * mu) / mat["density"])
+    data = {
+        "name": "layer",
+        "end_time": end_contact_times * 2 * thickness / c1,
+        "materials": {"m": mat},
+        "bodies": {"layer": {"kind": "layer", "material": "m", "thickness": thickness, "cells": cells,
+                             "initial_velocity": [vn0, vt0]}},
+        "dies": {"wall": {"kind": "plane", "position": thickness}},
+        "contacts": {"impact": {"body": "layer", "side": "right", "die": "wall", "friction": friction}},
+        "solver": {"cfl": cfl},
+        "output": {"every_steps": every_steps},
+    }
+    return deep_update(data, extra)
+
+
+@pytest.fixture
+def run_data(tmp_path):
+    """Validate a raw table, run it to the end, and return (result, datatree)."""
+    count = {"n": 0}
+
+    def _run(data: dict):
+        count["n"] += 1
+        s = validate(data, f"test-{count['n']}.toml")
+        res = run_scenario(s, out=tmp_path / f"run{count['n']}.h5")
+        return res, open_run(res.path)
+
+    return _run
