@@ -64,6 +64,15 @@ class GridBody:
         q = np.zeros((NQ, ny, nx))
         q[V1] = model.initial_velocity[0]
         q[V2] = model.initial_velocity[1]
+        if model.initial_wave is not None:
+            from .exact.plane_wave import plane_wave_state
+
+            w = model.initial_wave
+            xc = origin[0] + (np.arange(nx) + 0.5) * dx
+            yc = origin[1] + (np.arange(ny) + 0.5) * dy if dim == 2 else np.zeros(1)
+            X, Y = np.meshgrid(xc, yc)
+            q += plane_wave_state(w.kind, w.direction, w.amplitude, w.wavelength, material.density,
+                                  material.lam, material.mu, X, Y)
         body = cls(name, dim, material, nx, ny, dx, dy, origin, q,
                    np.zeros((2, ny, nx)), np.zeros((ny, nx)), np.zeros((ny, nx), dtype=np.int8))
         for side in side_names:

@@ -20,6 +20,7 @@ STAGE_TITLES = {
     "prescribed_velocity": "prescribed velocity",
     "prescribed_traction": "prescribed traction",
     "symmetry": "plane of symmetry",
+    "periodic": "periodic sides",
     "die_contact": "rigid-die contact",
     "coulomb_friction": "Coulomb friction",
     "plastic_correction": "plastic correction",
@@ -88,6 +89,12 @@ def build_plan(s: Scenario) -> Plan:
             if (name, side) in contact_sides:
                 continue
             cond = body.sides.get(side)
+            if cond is not None and cond.kind == "periodic":
+                if side in ("left", "bottom"):
+                    other = "right" if side == "left" else "top"
+                    entries.append(PlanEntry("periodic", f"{key}.sides.{side}+{other}",
+                                             f"{key}.sides.{side}.kind = {other}.kind = 'periodic'"))
+                continue
             if cond is None:
                 entries.append(PlanEntry("free_surface", f"{key}.sides.{side}",
                                          "no condition given and no contact names it: free by default"))

@@ -20,7 +20,7 @@ from .kernels.diagnostics import energies, first_nonfinite
 from .plan import Plan
 from .scenario.models import Scenario
 from .stages.base import Stage
-from .stages.boundaries import FreeSurface, PrescribedTraction, PrescribedVelocity, Symmetry
+from .stages.boundaries import FreeSurface, Periodic, PrescribedTraction, PrescribedVelocity, Symmetry
 from .stages.die_contact import DieContact
 from .stages.elastic import Displacement, ElasticUpdate
 from .stages.plastic import PlasticCorrection
@@ -88,6 +88,10 @@ class Simulation:
                     stage = PrescribedVelocity(e.target, body, side, cond.velocity, cond.ramp_time)
                 else:
                     stage = PrescribedTraction(e.target, body, side, cond.traction, cond.ramp_time)
+                self.boundary[stage.phase].append(stage)
+            elif e.stage == "periodic":
+                bname, sides = _side_of(e.target)
+                stage = Periodic(e.target, self.bodies[bname], *sides.split("+"))
                 self.boundary[stage.phase].append(stage)
             elif e.stage == "die_contact":
                 cname = e.target.split(".")[1]

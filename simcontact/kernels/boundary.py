@@ -114,3 +114,33 @@ def symmetry_side(v0, t0, n1, n2, z1, z2, w, t):
         t[0, k] = tn * n1
         t[1, k] = tn * n2
     return 0.0
+
+
+@njit(cache=True)
+def periodic_faces(v0a, t0a, v0b, t0b, n1, n2, z1, z2, wa, ta, wb, tb):
+    """Opposite sides ``a`` (outward normal ``-n``) and ``b`` (outward normal ``n``) glued
+    together: the exact Riemann problem across the wrapped face, cell ``b`` on its upwind
+    (``L``) side and cell ``a`` on its ``R`` side. Fills both sides; returns zero power
+    (what leaves through one side enters through the other).
+    """
+    for k in range(v0a.shape[1]):
+        # tractions on the wrapped face with normal n: s_L = sigma_b.n = t0b, s_R = sigma_a.n = -t0a
+        ds0 = -t0a[0, k] - t0b[0, k]
+        ds1 = -t0a[1, k] - t0b[1, k]
+        dv0 = v0a[0, k] - v0b[0, k]
+        dv1 = v0a[1, k] - v0b[1, k]
+        dsn = ds0 * n1 + ds1 * n2
+        dvn = dv0 * n1 + dv1 * n2
+        w0 = 0.5 * (v0a[0, k] + v0b[0, k]) + 0.5 * (dsn * n1 / z1 + (ds0 - dsn * n1) / z2)
+        w1 = 0.5 * (v0a[1, k] + v0b[1, k]) + 0.5 * (dsn * n2 / z1 + (ds1 - dsn * n2) / z2)
+        s0 = 0.5 * (t0b[0, k] - t0a[0, k]) + 0.5 * (z1 * dvn * n1 + z2 * (dv0 - dvn * n1))
+        s1 = 0.5 * (t0b[1, k] - t0a[1, k]) + 0.5 * (z1 * dvn * n2 + z2 * (dv1 - dvn * n2))
+        wa[0, k] = w0
+        wa[1, k] = w1
+        wb[0, k] = w0
+        wb[1, k] = w1
+        tb[0, k] = s0
+        tb[1, k] = s1
+        ta[0, k] = -s0
+        ta[1, k] = -s1
+    return 0.0

@@ -5,7 +5,7 @@ Each problem is one line that starts with the dotted key it is about.
 
 from __future__ import annotations
 
-from .models import SIDES_1D, SIDES_2D, Layer, PlaneDie, Scenario
+from .models import OPPOSITE, SIDES_1D, SIDES_2D, Layer, PlaneDie, Scenario
 
 # A die may touch the body at t = 0; overlapping it by more than this fraction of a cell is refused.
 OVERLAP_TOLERANCE_CELLS = 1e-3
@@ -22,6 +22,12 @@ def check_scene(s: Scenario) -> list[str]:
         if body.material not in s.materials:
             problems.append(f"bodies.{name}.material: unknown material {body.material!r} "
                             f"(materials: {', '.join(s.materials)})")
+        for side, cond in body.sides.items():
+            if cond.kind == "periodic":
+                other = body.sides.get(OPPOSITE[side])
+                if other is None or other.kind != "periodic":
+                    problems.append(f"bodies.{name}.sides.{side}.kind: periodic needs "
+                                    f"bodies.{name}.sides.{OPPOSITE[side]}.kind = \"periodic\" too")
     claimed: dict[tuple[str, str], str] = {}
     for cname, c in s.contacts.items():
         key = f"contacts.{cname}"

@@ -40,24 +40,40 @@ def _type_name(tp) -> str:
     return getattr(tp, "__name__", str(tp))
 
 
-def _rows(model: type[BaseModel], prefix: str, rows: list[tuple[str, str, str, str, str]]) -> None:
+PLACEHOLDERS = {"materials": "<material>", "bodies": "<body>", "dies": "<die>", "contacts": "<contact>",
+                "sides": "<side>"}
+
+Row = tuple[str, str, str, str, str, str]  # key, applies to, type, unit, default, meaning
+
+
+def _kind_of(member: type[BaseModel]) -> str | None:
+    kind = member.model_fields.get("kind")
+    if kind is None:
+        return None
+    return typing.get_args(kind.annotation)[0]
+
+
+def _rows(model: type[BaseModel], prefix: str, applies: str, rows: list[Row]) -> None:
     for name, field in model.model_fields.items():
         key = f"{prefix}{name}"
         tp = field.annotation
         origin, args = typing.get_origin(tp), typing.get_args(tp)
-        unit = (field.json_schema_extra or {}).get("unit", "") if isinstance(field.json_schema_extra, dict) else ""
+        extra = field.json_schema_extra if isinstance(field.json_schema_extra, dict) else {}
+        unit = extra.get("unit", "")
         if origin is dict:
-            placeholder = "<side>" if name == "sides" else f"<{name.rstrip('s')}>"
+            label = f"{key}.{PLACEHOLDERS.get(name, '<name>')}"
             for member in _members(args[1]):
-                kind = member.model_fields.get("kind")
-                label = f"{key}.{placeholder}"
-                if kind is not None and kind.default is not PydanticUndefined:
-                    rows.append((f"{label}.kind", f'"{kind.default}"', "", "—", member.__doc__.strip().splitlines()[0]))
-                _rows(member, f"{label}.", rows)
+                kind = _kind_of(member)
+                sub = applies
+                if kind is not None:
+                    sub = f'{name} kind "{kind}"'
+                    doc = (member.__doc__ or "").strip().splitlines()[0]
+                    rows.append((f"{label}.kind", sub, f'"{kind}"', "", "required", doc))
+                _rows(member, f"{label}.", sub, rows)
             continue
         members = _members(tp)
-        if members and origin is not typing.Union and not isinstance(tp, types.UnionType):
-            _rows(members[0], f"{key}.", rows)
+        if len(members) == 1 and origin is None:
+            _rows(members[0], f"{key}.", applies, rows)
             continue
         if name == "kind":
             continue  # listed with its table above
@@ -65,19 +81,26 @@ def _rows(model: type[BaseModel], prefix: str, rows: list[tuple[str, str, str, s
             default = "required"
         else:
             d = field.get_default(call_default_factory=True)
-            default = "—" if d is None else (f'"{d}"' if isinstance(d, str) else str(list(d) if isinstance(d, tuple) else d))
-            default = default.replace("True", "true").replace("False", "false")
-        rows.append((key, _type_name(tp), unit, default, field.description or ""))
+            if d is None:
+                default = "unset"
+            elif isinstance(d, str):
+                default = f'"{d}"'
+            elif isinstance(d, bool):
+                default = str(d).lower()
+            else:
+                default = str(list(d) if isinstance(d, tuple) else d)
+        rows.append((key, applies, _type_name(tp), unit, default, field.description or ""))
 
 
-def key_rows() -> list[tuple[str, str, str, str, str]]:
-    rows: list[tuple[str, str, str, str, str]] = []
-    _rows(Scenario, "", rows)
+def key_rows() -> list[Row]:
+    rows: list[Row] = []
+    _rows(Scenario, "", "", rows)
     return rows
 
 
 def key_table() -> str:
-    lines = ["| key | type | unit | default | meaning |", "|---|---|---|---|---|"]
-    for key, tp, unit, default, desc in key_rows():
-        lines.append(f"| `{key}` | {tp} | {unit} | {default} | {desc.replace('|', '/')} |")
+    lines = ["| key | for | type | unit | default | meaning |", "|---|---|---|---|---|---|"]
+    for key, applies, tp, unit, default, desc in key_rows():
+        applies = f"`{applies}`" if applies else "all"
+        lines.append(f"| `{key}` | {applies} | {tp} | {unit} | {default} | {desc.replace('|', '/')} |")
     return "\n".join(lines)

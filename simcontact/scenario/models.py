@@ -129,8 +129,29 @@ class SymmetrySide(_Model):
     kind: Literal["symmetry"]
 
 
+class PeriodicSide(_Model):
+    """Periodic: glued to the opposite side, which must say periodic too."""
+
+    kind: Literal["periodic"]
+
+
 SideCondition = Annotated[
-    Union[FreeSide, VelocitySide, TractionSide, SymmetrySide], Field(discriminator="kind")]
+    Union[FreeSide, VelocitySide, TractionSide, SymmetrySide, PeriodicSide], Field(discriminator="kind")]
+
+OPPOSITE = {"left": "right", "right": "left", "bottom": "top", "top": "bottom"}
+
+
+class PlaneWave(_Model):
+    """Initial plane wave ``v = amplitude * a * sin(2 pi (x.n) / wavelength)``, travelling along n.
+
+    ``a = n`` for a P wave, ``a`` perpendicular to ``n`` for an S wave; the stress is the
+    wave's own (physics.md §5, plane waves), so the exact solution is the translated field.
+    """
+
+    kind: Literal["P", "S"] = Field(description='"P" (longitudinal) or "S" (shear)')
+    direction: tuple[float, float] = Field(default=(1.0, 0.0), description="propagation direction n (normalised)")
+    amplitude: float = Field(default=1.0, description="velocity amplitude", json_schema_extra=_unit("m/s"))
+    wavelength: float = Field(gt=0, description="wavelength along n", json_schema_extra=_unit("m"))
 
 SIDES_1D = ("left", "right")
 SIDES_2D = ("left", "right", "bottom", "top")
@@ -152,6 +173,8 @@ class Layer(_Model):
     initial_velocity: tuple[float, float] = Field(
         default=(0.0, 0.0), description="initial velocity [normal (x), tangential (y)]",
         json_schema_extra=_unit("m/s"))
+    initial_wave: PlaneWave | None = Field(
+        default=None, description="initial plane wave along x added to initial_velocity (accuracy studies)")
     sides: dict[Literal["left", "right"], SideCondition] = Field(
         default_factory=dict,
         description="boundary condition per side (left, right); default free; a side named by a "
@@ -170,6 +193,8 @@ class Block(_Model):
                                         json_schema_extra=_unit("m"))
     initial_velocity: tuple[float, float] = Field(
         default=(0.0, 0.0), description="initial velocity [x, y]", json_schema_extra=_unit("m/s"))
+    initial_wave: PlaneWave | None = Field(
+        default=None, description="initial plane wave added to initial_velocity (accuracy studies)")
     sides: dict[Literal["left", "right", "bottom", "top"], SideCondition] = Field(
         default_factory=dict,
         description="boundary condition per side (left, right, bottom, top); default free")

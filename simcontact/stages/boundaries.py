@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from ..bodies import GridBody
-from ..kernels.boundary import face_state, free_side, symmetry_side, traction_side, velocity_side
+from ..kernels.boundary import (face_state, free_side, periodic_faces, symmetry_side, traction_side,
+                               velocity_side)
 from .base import Stage
 
 
@@ -78,3 +79,24 @@ class PrescribedTraction(BoundaryStage):
         power = traction_side(v0, t0, s.normal[0], s.normal[1], self.z1, self.z2,
                               a * self.value[0], a * self.value[1], s.velocity, s.traction)
         self.work["external_work"] += power * s.face_area * dt
+
+
+class Periodic(Stage):
+    """Two opposite sides of one body glued together (a periodic direction)."""
+
+    stage = "periodic"
+
+    def __init__(self, target: str, body: GridBody, side_a: str, side_b: str):
+        super().__init__(target)
+        self.body = body
+        self.a, self.b = body.sides[side_a], body.sides[side_b]
+        self.phase = "x" if side_a == "left" else "y"
+        self.z1, self.z2 = body.material.z1, body.material.z2
+
+    def apply(self, t: float, dt: float) -> None:
+        a, b, q = self.a, self.b, self.body.q
+        face_state(q, a.code, a.face_state_velocity, a.face_state_traction)
+        face_state(q, b.code, b.face_state_velocity, b.face_state_traction)
+        periodic_faces(a.face_state_velocity, a.face_state_traction, b.face_state_velocity,
+                       b.face_state_traction, b.normal[0], b.normal[1], self.z1, self.z2,
+                       a.velocity, a.traction, b.velocity, b.traction)
