@@ -56,7 +56,34 @@ def check_scene(s: Scenario) -> list[str]:
             continue
         if isinstance(body, Layer):
             problems += _check_layer_die(key, c.side, body, c.die, die)
+        else:
+            problems += _check_block_die(c.body, body, c.die, die)
     return problems
+
+
+def _check_block_die(body_name: str, body, die_name: str, die) -> list[str]:
+    """No point of the block's outline may lie inside the die at t = 0 (beyond the tolerance)."""
+    import numpy as np
+
+    from ..geometry.rigid_die import RigidDie
+
+    nx, ny = body.cells
+    x0, y0 = body.origin
+    tol = OVERLAP_TOLERANCE_CELLS * min(body.width / nx, body.height / ny)
+    # face centres and corners of the outline, a few per cell
+    sx = np.linspace(x0, x0 + body.width, 4 * nx + 1)
+    sy = np.linspace(y0, y0 + body.height, 4 * ny + 1)
+    px = np.concatenate([sx, sx, np.full_like(sy, x0), np.full_like(sy, x0 + body.width)])
+    py = np.concatenate([np.full_like(sx, y0), np.full_like(sx, y0 + body.height), sy, sy])
+    gap = np.zeros(px.size)
+    n_hat = np.zeros((2, px.size))
+    v = np.zeros((2, px.size))
+    RigidDie(die).gaps(px, py, 0.0, gap, n_hat, v)
+    k = int(np.argmin(gap))
+    if gap[k] < -tol:
+        return [f"dies.{die_name}: overlaps bodies.{body_name} at t = 0 by {-gap[k]:.3g} m at "
+                f"({px[k]:.6g}, {py[k]:.6g}) m (allowed: touching, overlap <= {tol:.2g} m)"]
+    return []
 
 
 def _check_layer_die(key: str, side: str, body: Layer, die_name: str, die: PlaneDie) -> list[str]:

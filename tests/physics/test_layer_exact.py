@@ -8,7 +8,7 @@ import pytest
 from simcontact.exact.layer import layer_rebound, plastic_normal_impact
 from simcontact.scenario.models import Material
 
-from .conftest import STEEL, layer_data
+from ..conftest import STEEL, layer_data
 
 
 def _exact(data):

@@ -1,0 +1,42 @@
+"""Checks every contact run must pass, whatever the scene (used by many tests).
+
+Each takes the xarray DataTree of a run and raises AssertionError with what went wrong.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def assert_finite(tree) -> None:
+    for node in tree.subtree:
+        for name, var in node.ds.data_vars.items():
+            if var.dtype.kind == "f":
+                assert np.all(np.isfinite(var.values)), f"{node.path}/{name} not finite"
+
+
+def assert_contact_laws(tree, friction: dict[str, float], gap_tol: float, rel_tol: float = 1e-6) -> None:
+    """No penetration beyond ``gap_tol`` (m), pressure >= 0, |shear| <= f p, shear opposing slip."""
+    for name, f in friction.items():
+        c = tree[f"contacts/{name}"].ds
+        p = c.pressure.values
+        s = c.shear.values
+        v = c.slip_velocity.values
+        scale = max(float(np.abs(p).max()), 1.0)
+        assert p.min() >= -rel_tol * scale, f"{name}: tensile contact pressure {p.min()}"
+        assert np.all(np.abs(s) <= f * np.maximum(p, 0) + rel_tol * scale), f"{name}: outside the Coulomb cone"
+        slipping = (c.state.values == 2) & (np.abs(v) > 1e-6)
+        if f > 0:
+            assert np.all(s[slipping] * v[slipping] <= rel_tol * scale), f"{name}: shear does not oppose slip"
+            assert np.allclose(np.abs(s[slipping]), f * p[slipping], rtol=1e-4, atol=rel_tol * scale), \
+                f"{name}: slipping points not on the cone"
+        assert c.gap.values.min() >= -gap_tol, f"{name}: penetration {-c.gap.values.min()} m > {gap_tol} m"
+
+
+def assert_energy_bound(tree, rel_tol: float = 1e-9) -> None:
+    """Kinetic + strain + plastic + friction never exceeds the initial energy plus external work."""
+    h = tree["history"].ds
+    e = (h.kinetic_energy + h.strain_energy + h.plastic_work + h.friction_work).values
+    budget = e[0] + h.external_work.values
+    scale = max(float(np.abs(e).max()), float(np.abs(budget).max()))
+    assert np.all(e <= budget + rel_tol * scale), f"energy grew by {float((e - budget).max())}"

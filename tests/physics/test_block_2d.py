@@ -1,0 +1,123 @@
+"""2D plane strain: plane waves, oblique strike on a flat die, symmetry, contact invariants."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from simcontact.exact.layer import layer_rebound
+from simcontact.exact.plane_wave import plane_wave_state
+from simcontact.plan import build_plan
+from simcontact.scenario import validate
+from simcontact.simulation import Simulation
+
+from ..conftest import STEEL
+from ..invariants import assert_contact_laws, assert_energy_bound, assert_finite
+
+L = 0.01
+
+
+def _plane_wave_error(kind: str, n: int, order: int = 1) -> float:
+    lam = L / np.sqrt(2)
+    data = {"end_time": 1.0, "materials": {"m": STEEL},
+            "bodies": {"b": {"kind": "block", "material": "m", "width": L, "height": L, "cells": [n, n],
+                             "initial_wave": {"kind": kind, "direction": [1, 1], "wavelength": lam},
+                             "sides": {s: {"kind": "periodic"} for s in ("left", "right", "bottom", "top")}}},
+            "solver": {"cfl": 0.9, "order": order}}
+    s = validate(data, "wave.toml")
+    sim = Simulation(s, build_plan(s))
+    b = sim.bodies["b"]
+    m = b.material
+    period = lam / (m.c1 if kind == "P" else m.c2)
+    while sim.t < period * (1 - 1e-12):
+        sim.advance(min(sim.dt_max, period - sim.t))
+    X, Y = np.meshgrid(b.cell_x, b.cell_y)
+    exact = plane_wave_state(kind, (1, 1), 1.0, lam, m.density, m.lam, m.mu, X, Y, sim.t)
+    return float(np.abs(b.q - exact)[:2].mean() / np.abs(exact[:2]).mean())
+
+
+@pytest.mark.parametrize("kind", ["P", "S"])
+def test_oblique_plane_wave_converges_at_first_order(kind):
+    """A plane P or S wave at 45 degrees in a periodic square is translated unchanged: after one
+    period the relative L1 error of the velocity falls at rate ~1 (measured 0.95-0.99; bound 0.85)
+    and is below 9.5 % at 64^2 (measured 7.3 % P, 8.6 % S at CFL 0.9)."""
+    e = [_plane_wave_error(kind, n) for n in (32, 64, 128)]
+    rates = np.log2(np.array(e[:-1]) / np.array(e[1:]))
+    assert e[1] < 0.095
+    assert rates.min() > 0.85, (e, rates)
+
+
+def _oblique_block(friction: float, cells_y: int = 20, width_cells: int = 200):
+    vn0, vt0 = 10.0, 5.0
+    h = 0.01
+    w = h * width_cells / cells_y
+    c1 = 6001.0
+    return {"end_time": 1.5 * 2 * h / c1, "materials": {"m": STEEL},
+            "bodies": {"b": {"kind": "block", "material": "m", "width": w, "height": h,
+                             "cells": [width_cells, cells_y], "initial_velocity": [vt0, -vn0]}},
+            "dies": {"floor": {"kind": "half_plane", "point": [0.0, 0.0], "normal": [0.0, 1.0]}},
+            "contacts": {"c": {"body": "b", "side": "bottom", "die": "floor", "friction": friction}},
+            "solver": {"cfl": 1.0}, "output": {"every_steps": 5}}
+
+
+@pytest.mark.parametrize("friction", [0.1, 0.5])
+def test_oblique_block_on_flat_die_matches_layer(run_data, friction):
+    """A block striking a flat die obliquely, uniform over its width, rebounds in its middle
+    (farther than 1.5 tc c1 from the free edges) with the 1D layer's exact mean velocities, to
+    round-off: at CFL 1 with dx = dy, edge disturbances move at most one cell per sweep."""
+    data = _oblique_block(friction)
+    res, tree = run_data(data)
+    b = tree["bodies/b"].ds.isel(time=-1)
+    mid = b.v1.x.size // 2
+    cols = slice(mid - 20, mid + 20)
+    vt = float(b.v1.isel(x=cols).mean())
+    vn = float(b.v2.isel(x=cols).mean())
+    m = validate(data, "x").materials["m"]
+    ex = layer_rebound(m.density, m.c1, m.c2, 0.01, 10.0, 5.0, friction)
+    assert vn == pytest.approx(-ex.mean_normal_velocity_after, rel=1e-9)
+    assert vt == pytest.approx(ex.mean_tangential_velocity_after, abs=1e-8)
+    assert_finite(tree)
+    assert_contact_laws(tree, {"c": friction}, gap_tol=1e-12)
+    assert_energy_bound(tree)
+
+
+def _indent(friction: float, yield_stress: float | None = None, velocity=(0.0, -20.0), nx=80, ny=40):
+    mat = dict(STEEL)
+    if yield_stress:
+        mat["yield_stress"] = yield_stress
+    return {"end_time": 2e-5, "materials": {"m": mat},
+            "bodies": {"b": {"kind": "block", "material": "m", "width": 0.04, "height": 0.02,
+                             "cells": [nx, ny], "origin": [-0.02, 0.0],
+                             "sides": {"bottom": {"kind": "velocity", "velocity": [0.0, 0.0]}}}},
+            "dies": {"tool": {"kind": "circle", "center": [0.0, 0.03], "radius": 0.01,
+                              "motion": {"velocity": list(velocity)}}},
+            "contacts": {"c": {"body": "b", "side": "top", "die": "tool", "friction": friction}},
+            "solver": {"cfl": 0.9}, "output": {"every_steps": 10}}
+
+
+def test_symmetric_indentation_gives_symmetric_result(run_data):
+    """A cylinder pressed straight down into the middle of a block, with friction and plasticity:
+    the fields are mirror-symmetric about x = 0 to round-off (relative 1e-9)."""
+    res, tree = run_data(_indent(0.3, yield_stress=4e8))
+    b = tree["bodies/b"].ds.isel(time=-1)
+    for name, parity in (("v1", -1), ("v2", 1), ("s11", 1), ("s22", 1), ("s12", -1), ("eps_p", 1)):
+        f = b[name].values
+        scale = np.abs(f).max()
+        assert scale > 0
+        assert np.abs(f - parity * f[:, ::-1]).max() <= 1e-9 * scale, name
+
+
+@pytest.mark.parametrize("friction", [0.0, 0.3, 0.8])
+def test_oblique_indentation_keeps_contact_laws(run_data, friction):
+    """A cylinder driven obliquely into an elastic–plastic block: all fields finite, no
+    penetration beyond 1e-3 of a cell (curvature error of the linearised constraint), pressure
+    >= 0, |shear| <= f p, shear opposing slip, energy within the initial plus external work."""
+    res, tree = run_data(_indent(friction, yield_stress=4e8, velocity=(10.0, -20.0)))
+    assert res.status == "completed", res.message
+    assert_finite(tree)
+    assert_contact_laws(tree, {"c": friction}, gap_tol=1e-3 * 0.04 / 80)
+    assert_energy_bound(tree)
+    c = tree["contacts/c"].ds
+    assert (c.state.values > 0).any()
+    if friction > 0:
+        assert tree["history"].ds.friction_work.values[-1] > 0
