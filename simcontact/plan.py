@@ -73,7 +73,7 @@ def build_plan(s: Scenario) -> Plan:
     """The stages ``s`` needs, each with its reason, in execution order."""
     entries: list[PlanEntry] = []
     contact_sides = {(c.body, c.side): name for name, c in s.contacts.items()}
-    order = "first-order" if s.solver.order == 1 else f"order-{s.solver.order}"
+    order = "first-order" if s.solver.order == 1 else f"second-order ({s.solver.limiter} limiter)"
     for name, body in s.bodies.items():
         key = f"bodies.{name}"
         if isinstance(body, Layer):
@@ -81,7 +81,8 @@ def build_plan(s: Scenario) -> Plan:
             sides = ("left", "right")
         else:
             assert isinstance(body, Block)
-            shape = f"2D plane-strain block of {body.cells[0]}x{body.cells[1]} cells, dimensionally split"
+            split = "Godunov splitting x, y" if s.solver.order == 1 else "Strang splitting x/2, y, x/2"
+            shape = f"2D plane-strain block of {body.cells[0]}x{body.cells[1]} cells, {split}"
             sides = ("left", "right", "bottom", "top")
         entries.append(PlanEntry("elastic_update", key,
                                  f"{shape}; {order} Godunov scheme, exact Riemann solver, CFL {s.solver.cfl}"))

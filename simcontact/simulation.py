@@ -65,7 +65,13 @@ class Simulation:
         self.contacts: dict[str, DieContact] = {}
         self.plastic: dict[str, PlasticCorrection] = {}
         self._build()
-        self.axes = ("x",) if scenario.dimension == 1 else ("x", "y")
+        # (axis, fraction of dt): Godunov splitting for first order, Strang for second order
+        if scenario.dimension == 1:
+            self.sequence = (("x", 1.0),)
+        elif scenario.solver.order == 1:
+            self.sequence = (("x", 1.0), ("y", 1.0))
+        else:
+            self.sequence = (("x", 0.5), ("y", 1.0), ("x", 0.5))
         c1_max = max(b.material.c1 for b in self.bodies.values())
         self.dt_max = scenario.solver.cfl * min(b.min_spacing for b in self.bodies.values()) / c1_max
         self.initial_energy = sum(self._energies(b) for b in self.bodies.values())
@@ -75,7 +81,8 @@ class Simulation:
         s = self.scenario
         for e in self.plan.entries:
             if e.stage == "elastic_update":
-                self.sweeps.append(ElasticUpdate(e.target, self.bodies[e.target.split(".")[1]]))
+                self.sweeps.append(ElasticUpdate(e.target, self.bodies[e.target.split(".")[1]],
+                                                 s.solver.order, s.solver.limiter))
             elif e.stage in ("free_surface", "symmetry", "prescribed_velocity", "prescribed_traction"):
                 bname, side = _side_of(e.target)
                 body = self.bodies[bname]
@@ -117,12 +124,15 @@ class Simulation:
     def advance(self, dt: float) -> None:
         """One time step of length ``dt`` (s)."""
         t = self.t
-        for axis in self.axes:
+        elapsed = 0.0
+        for axis, fraction in self.sequence:
+            h = fraction * dt
             for stage in self.boundary[axis]:
-                stage.apply(t, dt)
+                stage.apply(t + elapsed if axis == "x" else t, h)
             for sweep in self.sweeps:
-                if axis in sweep.axes:
-                    sweep.sweep(axis, dt)
+                sweep.sweep(axis, h)
+            if axis == "x":
+                elapsed += h
         for stage in self.post:
             stage.apply(t, dt)
         self.step += 1

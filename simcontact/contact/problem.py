@@ -30,7 +30,7 @@ import numpy as np
 _NEGLIGIBLE_FRICTION = 1e-3
 
 # The automatic Uzawa step is this fraction of the paper's bound 2 alpha / c.
-_TAU_FACTOR = 1.9
+_TAU_FACTOR = 1.0
 
 # Smallest under-relaxation factor of the outer (successive-approximation) loop.
 _OMEGA_MIN = 1.0 / 1024.0
@@ -252,11 +252,11 @@ def solve_with_friction(A, A_inv, alpha, w_bar, g, h, T, r, w_ref, f, b, eps, ta
     b : ndarray, shape (m,)
         Normal-traction vector: the friction bound is ``f |b.(w - w_bar)|``, Pa.s/m.
     eps : float
-        Accuracy, m/s (outer: ``|Q(w_hat) - w_hat| <= eps``; inner:
+        Accuracy, m/s, > 0 (outer: ``|Q(w_hat) - w_hat| <= eps``; inner:
         ``|l^{n+1} - l^n| <= tau eps``).
     tau : float
         Uzawa step, s/m. ``tau > 0`` is used as given (convergent for
-        ``tau < 2 alpha / c``); ``tau <= 0`` selects ``1.9 alpha / c`` afresh in
+        ``tau < 2 alpha / c``); ``tau <= 0`` selects ``alpha / c`` afresh in
         every outer step.
     max_outer : int
         Maximum number of outer steps (``>= 1``).
@@ -327,12 +327,16 @@ def solve_with_friction(A, A_inv, alpha, w_bar, g, h, T, r, w_ref, f, b, eps, ta
         n_allowed = max_inner
         if diagonal and it < max_inner:
             n_allowed = it
-        if k == 0 or c * r <= _NEGLIGIBLE_FRICTION * eps * alpha:
+        tau_n = tau
+        if tau <= 0.0:
+            tau_n = _TAU_FACTOR * alpha / c if c > 0.0 else np.inf
+        if k == 0 or c * r <= _NEGLIGIBLE_FRICTION * eps * alpha or not tau_n < np.inf:
             # No friction to speak of: Q(w_hat) is the frictionless projection.
+            # (The tau test catches a c so small that alpha / c overflows,
+            # which would turn the Uzawa update into inf * 0 = nan.)
             gamma = _project_pre(Ainv_g, gAinvg, w_bar, g, h, w_new)
             inner_ok = True
         else:
-            tau_n = tau if tau > 0.0 else _TAU_FACTOR * alpha / c
             n_in, inner_ok, gamma, dl = _uzawa(
                 A_inv, Ainv_g, gAinvg, w_bar, g, h, T, r, w_ref, c, tau_n, eps,
                 n_allowed, lam, w_new, z, lnew, q)

@@ -278,13 +278,16 @@ class Solver(_Model):
     cfl: float = Field(default=0.9, gt=0, le=CFL_LIMIT,
                        description=f"Courant number dt c1_max / dx, in (0, {CFL_LIMIT}]",
                        json_schema_extra=_unit("1"))
-    order: Literal[1] = Field(default=1, description="order of the Godunov scheme (1)")
+    order: Literal[1, 2] = Field(default=1, description="order of the Godunov scheme: 1, or 2 (limited "
+                                                      "wave-propagation corrections, Strang splitting in 2D)")
+    limiter: Literal["minmod", "mc", "superbee", "van_leer"] = Field(
+        default="mc", description="wave limiter of the second-order scheme")
     contact_tolerance: float = Field(default=1e-8, gt=0,
                                      description="contact accuracy eps: stop when |l^{n+1}-l^n| <= tau eps "
                                                  "and the successive approximation moves w by <= eps",
                                      json_schema_extra=_unit("m/s"))
     uzawa_tau: float | Literal["auto"] = Field(
-        default="auto", description='Uzawa step tau; "auto" = 1.9 alpha / c (the bound is tau < 2 alpha / c)',
+        default="auto", description='Uzawa step tau; "auto" = alpha / c, half the bound tau < 2 alpha / c (fastest measured)',
         json_schema_extra=_unit("s/m"))
     max_outer_iterations: int = Field(default=200, ge=1, description="successive-approximation limit")
     max_inner_iterations: int = Field(default=2000, ge=1, description="Uzawa iteration limit per outer step")

@@ -115,8 +115,10 @@ class Problem:
         self.n_hat = c(n_hat, dtype=float)
         self.f = float(f)
         self.m = len(self.w_bar)
+        # Velocity scale, m/s; floor 1 mm/s so that eps = EPS_REL * V never
+        # underflows (hypothesis likes velocities of 1e-286 m/s).
         self.V = (np.linalg.norm(self.w_bar) + np.linalg.norm(self.w_ref)
-                  + abs(self.h) / np.linalg.norm(self.g))
+                  + abs(self.h) / np.linalg.norm(self.g) + 1e-3)
 
     @property
     def f_bound(self):
@@ -419,14 +421,14 @@ def test_aligned_random_against_closed_form(dim):
 
 
 def test_explicit_tau_is_used():
-    # Aligned stick: with tau = alpha / c exactly the tangential Uzawa map has
-    # rate 0 (one step), whereas 1.9 alpha / c has rate 0.9 (hundreds).
+    # Aligned stick: with tau = alpha / c (the automatic choice) the tangential Uzawa map has
+    # rate 0 (a few steps), whereas an explicit 1.9 alpha / c has rate 0.9 (hundreds).
     P = aligned_die(2, np.array([10.0, 5.0]), np.zeros(2), 0.0, 0.5)
     c = P.f * Z1 * 10.0
-    _, _, (_, inner_auto, conv_a), _ = P.solve()
-    w, _, (_, inner_opt, conv_o), _ = P.solve(tau=P.alpha / c)
-    assert conv_a and conv_o
-    assert inner_opt <= 4 < 50 < inner_auto
+    w, _, (_, inner_auto, conv_a), _ = P.solve()
+    _, _, (_, inner_slow, conv_s), _ = P.solve(tau=1.9 * P.alpha / c)
+    assert conv_a and conv_s
+    assert inner_auto <= 4 < 50 < inner_slow
     assert abs(w[1]) <= TOL_REL * P.V
 
 
@@ -493,8 +495,10 @@ def test_warm_start_reduces_iterations():
     for k in range(30):
         w_bar = np.array([rng.uniform(1, 100), rng.uniform(-100, 100)])
         P = aligned_die(2, w_bar, np.zeros(2), 0.0, rng.uniform(0.05, 0.5))
-        w0, lam0, (_, i0, c0), _ = P.solve()
-        w1, lam1, (_, i1, c1), _ = P.solve(lam0=lam0)
+        # a slowly contracting explicit tau, where a warm start matters
+        tau = 1.9 * P.alpha / (P.f * Z1 * w_bar[0])
+        w0, lam0, (_, i0, c0), _ = P.solve(tau=tau)
+        w1, lam1, (_, i1, c1), _ = P.solve(lam0=lam0, tau=tau)
         assert c0 and c1
         assert np.linalg.norm(w1 - w0) <= 2 * TOL_REL * P.V
         cold += i0
@@ -594,6 +598,17 @@ def test_nonconvergence_is_reported():
     assert not conv and outer == 1 and inner == 1
 
 
+def test_tiny_friction_and_nan_inputs():
+    # c so small that 1.9 alpha / c overflows: treated as frictionless, not nan.
+    P = aligned_die(2, np.array([1e-200, 1e-200]), np.zeros(2), 0.0, 1e-150)
+    w, lam, (outer, inner, conv), gamma = P.solve(eps=1e-300)
+    assert conv and np.all(np.isfinite(w)) and np.all(np.isfinite(lam))
+    # nan in: the tolerance can never be met, and the solver says so.
+    P = aligned_die(2, np.array([np.nan, 1.0]), np.zeros(2), 0.0, 0.3)
+    _, _, (_, _, conv), _ = P.solve(eps=1e-9, max_outer=3, max_inner=3)
+    assert not conv
+
+
 # ------------------------------------------------------------------ residual sanity
 
 
@@ -621,7 +636,7 @@ def test_classify_state_thresholds():
 # ------------------------------------------------------------------ properties
 
 
-@settings(deadline=None, max_examples=150)
+@settings(deadline=None, max_examples=300)
 @given(
     dim=st.sampled_from([2, 3]),
     a_face=st.floats(0.0, 2 * np.pi),
@@ -652,7 +667,6 @@ def test_properties_random_die(dim, a_face, b_face, tilt, tilt_dir, w_bar, appro
     P = P.with_f(f_frac * P.f_bound)
     w, lam, (outer, inner, conv), gamma = P.solve()
     assert conv
-    eps = EPS_REL * P.V
     t = P.traction(w)
     t_n = t @ P.n_hat
     t_tau = t - t_n * P.n_hat
@@ -671,10 +685,9 @@ def test_properties_random_die(dim, a_face, b_face, tilt, tilt_dir, w_bar, appro
     assert gamma == pytest.approx(-t_n, rel=1e-9, abs=1e-9 * S)
     # and the exact answer
     check_against(P, w, oracle_fixed_point(P))
-    del eps
 
 
-@settings(deadline=None, max_examples=60)
+@settings(deadline=None, max_examples=150)
 @given(
     a=st.floats(0.0, 2 * np.pi),
     tp=st.floats(-0.6, 0.6),

@@ -121,3 +121,45 @@ def test_oblique_indentation_keeps_contact_laws(run_data, friction):
     assert (c.state.values > 0).any()
     if friction > 0:
         assert tree["history"].ds.friction_work.values[-1] > 0
+
+
+@pytest.mark.parametrize("kind", ["P", "S"])
+def test_oblique_plane_wave_converges_at_second_order(kind):
+    """Second order (MC limiter, Strang splitting): the same plane wave converges at rate ~2
+    (measured 1.87-1.93; bound 1.7) with 0.52 % relative L1 error at 64^2 (bound 0.7 %)."""
+    e = [_plane_wave_error(kind, n, order=2) for n in (32, 64, 128)]
+    rates = np.log2(np.array(e[:-1]) / np.array(e[1:]))
+    assert e[1] < 0.007
+    assert rates.min() > 1.7, (e, rates)
+
+
+@pytest.mark.slow
+def test_hertz_plane_strain(run_data):
+    """A rigid cylinder (R = 50 mm) pressed slowly (5 m/s, << c2) into a steel block on a rigid
+    base gives Hertz's plane-strain contact: half-width a = sqrt(4 P R / (pi E*)) and peak
+    pressure p0 = 2 P / (pi a) for the force P the contact carries. Second-order scheme,
+    a/dx = 16: measured +5 % on a (from the pressure's second moment) and -4 % on p0; the
+    tolerance 8 % covers the stress smearing of the scheme over the slow load and the finite
+    block (40 x 20 mm) standing in for a half-space."""
+    W, D, R, V = 0.04, 0.02, 0.05, 5.0
+    data = {"end_time": 2.5e-4 / V, "materials": {"m": STEEL},
+            "bodies": {"b": {"kind": "block", "material": "m", "width": W, "height": D, "cells": [200, 100],
+                             "origin": [-W / 2, 0.0], "sides": {"bottom": {"kind": "velocity", "velocity": [0.0, 0.0]}}}},
+            "dies": {"cyl": {"kind": "circle", "center": [0.0, D + R], "radius": R, "motion": {"velocity": [0.0, -V]}}},
+            "contacts": {"c": {"body": "b", "side": "top", "die": "cyl"}},
+            "solver": {"cfl": 0.9, "order": 2}, "output": {"interval": 2.5e-4 / V / 5}}
+    res, tree = run_data(data)
+    c = tree["contacts/c"].ds.isel(time=-1)
+    p, x = c.pressure.values, c.point_x.values
+    dx = W / 200
+    force = -float(c.force_y)  # the load: the resultant of the pressure along the die's normals
+    assert force == pytest.approx(p.sum() * dx, rel=2e-3)
+    e_star = STEEL["youngs_modulus"] / (1 - STEEL["poissons_ratio"] ** 2)
+    a = np.sqrt(4 * force * R / (np.pi * e_star))
+    p0 = 2 * force / (np.pi * a)
+    a_moment = 2 * np.sqrt((p * x * x).sum() / p.sum())
+    assert a_moment == pytest.approx(a, rel=0.08)
+    assert p.max() == pytest.approx(p0, rel=0.08)
+    support = x[p > 0]
+    assert (support.max() - support.min()) / 2 == pytest.approx(a, abs=dx + 0.08 * a)
+    assert_contact_laws(tree, {"c": 0.0}, gap_tol=1e-3 * dx)

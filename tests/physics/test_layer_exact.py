@@ -24,11 +24,13 @@ def _after(tree):
     return float(b.v1.isel(time=-1).mean()), float(b.v2.isel(time=-1).mean())
 
 
-def test_slip_rebound_exact_at_cfl_one(run_data):
-    """At CFL 1 the first-order scheme gives the slip regime's exact rebound: mean normal
-    velocity -vn0, mean tangential vt0 - 2 f vn0, pressure Z1 vn0 and shear f Z1 vn0 for
-    exactly tc = 2H/c1 (round-off tolerance: every wave moves one cell per step)."""
-    data = layer_data(cells=100, friction=0.1)
+@pytest.mark.parametrize("order", [1, 2])
+def test_slip_rebound_exact_at_cfl_one(run_data, order):
+    """At CFL 1 the scheme gives the slip regime's exact rebound: mean normal velocity -vn0,
+    mean tangential vt0 - 2 f vn0, pressure Z1 vn0 and shear f Z1 vn0 for exactly tc = 2H/c1
+    (round-off tolerance: every P wave moves one cell per step, and at CFL 1 the second-order
+    correction of the P waves vanishes)."""
+    data = layer_data(cells=100, friction=0.1, solver={"cfl": 1.0, "order": order})
     m, ex = _exact(data)
     assert ex.regime == "slip"
     res, tree = run_data(data)
@@ -67,22 +69,27 @@ def test_stick_rebound_exact_at_cfl_one(run_data, nu, sign):
     assert np.allclose(np.abs(c.shear.values[stick, 0]), ex.shear_traction, rtol=1e-8)
 
 
-@pytest.mark.parametrize("cells, bound", [(100, 4.5e-2), (400, 2.2e-2)])
-def test_rebound_error_at_cfl_09_is_first_order_smearing(run_data, cells, bound):
+@pytest.mark.parametrize("order, cells, bound", [(1, 100, 4.5e-2), (1, 400, 2.2e-2),
+                                                 (2, 100, 1.5e-2), (2, 400, 5.4e-3)])
+def test_rebound_error_at_cfl_09_matches_reference(run_data, order, cells, bound):
     """At CFL 0.9 the smeared unloading wave releases the contact early: the error of the mean
-    normal velocity after rebound, relative to vn0, is the measured 3.6e-2 (N=100), 1.8e-2
-    (N=400) of physics.md §5 — bound 25 % above those, so a bug (error O(1)) cannot pass."""
-    data = layer_data(cells=cells, cfl=0.9, end_contact_times=1.6, every_steps=50)
+    normal velocity after rebound, relative to vn0, is physics.md §5's independent measurement —
+    first order 3.6e-2 (N=100), 1.8e-2 (N=400); second order (MC) 1.2e-2, 4.3e-3 (this code:
+    3.55e-2, 1.78e-2, 1.23e-2, 4.32e-3). Bound 25 % above the reference, so a bug cannot pass."""
+    data = layer_data(cells=cells, cfl=0.9, end_contact_times=1.6, every_steps=50,
+                      solver={"cfl": 0.9, "order": order})
     res, tree = run_data(data)
     vn, _ = _after(tree)
     err = abs(vn + 10.0) / 10.0
     assert 1e-3 < err < bound
 
 
-def test_energy_never_grows_and_friction_books_the_loss(run_data):
+@pytest.mark.parametrize("order", [1, 2])
+def test_energy_never_grows_and_friction_books_the_loss(run_data, order):
     """Kinetic + strain energy never exceeds the initial energy; with the friction work added
     it still does not (the rest is the scheme's numerical dissipation)."""
-    data = layer_data(cells=100, cfl=0.9, friction=0.2, end_contact_times=2.0)
+    data = layer_data(cells=100, cfl=0.9, friction=0.2, end_contact_times=2.0,
+                      solver={"cfl": 0.9, "order": order})
     res, tree = run_data(data)
     h = tree["history"].ds
     e = (h.kinetic_energy + h.strain_energy).values

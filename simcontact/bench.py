@@ -1,0 +1,117 @@
+"""Benchmarks (``make bench``): printed, never asserted.
+
+- 1D step throughput (cell-updates/s) of the layer scene, first and second order;
+- contact-solver throughput (solves/s, iterations);
+- 2D elastic and elastic–plastic step at 200^2 .. 1600^2 cells (million cell-updates/s);
+- the machining scenario's time per step split by stage (interior, plasticity, contact, output).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from .plan import build_plan
+from .scenario import validate
+from .simulation import Simulation
+
+STEEL = {"density": 7850.0, "youngs_modulus": 210.0e9, "poissons_ratio": 0.3}
+
+
+def _time_steps(sim: Simulation, seconds: float = 1.0, min_steps: int = 5) -> tuple[float, int]:
+    sim.advance(sim.dt_max)  # compile / warm caches
+    n, start = 0, time.perf_counter()
+    while n < min_steps or time.perf_counter() - start < seconds:
+        sim.advance(sim.dt_max)
+        n += 1
+    return (time.perf_counter() - start) / n, n
+
+
+def layer_scene(cells: int, order: int, friction: float = 0.1) -> dict:
+    return {"end_time": 1.0, "materials": {"m": STEEL},
+            "bodies": {"b": {"kind": "layer", "material": "m", "thickness": 0.01, "cells": cells,
+                             "initial_velocity": [10.0, 5.0]}},
+            "dies": {"wall": {"kind": "plane", "position": 0.01}},
+            "contacts": {"c": {"body": "b", "side": "right", "die": "wall", "friction": friction}},
+            "solver": {"cfl": 0.9, "order": order}}
+
+
+def block_scene(n: int, order: int, yield_stress: float | None) -> dict:
+    mat = dict(STEEL)
+    if yield_stress:
+        mat["yield_stress"] = yield_stress
+    wave = {"kind": "P", "direction": [1, 1], "wavelength": 0.01 / np.sqrt(2), "amplitude": 50.0}
+    return {"end_time": 1.0, "materials": {"m": mat},
+            "bodies": {"b": {"kind": "block", "material": "m", "width": 0.01, "height": 0.01, "cells": [n, n],
+                             "initial_wave": wave,
+                             "sides": {s: {"kind": "periodic"} for s in ("left", "right", "bottom", "top")}}},
+            "solver": {"cfl": 0.9, "order": order}}
+
+
+def bench_layer(seconds: float) -> list[dict]:
+    rows = []
+    for order in (1, 2):
+        for cells in (1000, 100_000):
+            s = validate(layer_scene(cells, order), "bench-layer")
+            t, n = _time_steps(Simulation(s, build_plan(s)), seconds)
+            rows.append({"order": order, "cells": cells, "s_per_step": t, "Mcell_updates_per_s": cells / t / 1e6})
+    return rows
+
+
+def bench_block(seconds: float, sizes=(200, 400, 800, 1600)) -> list[dict]:
+    rows = []
+    for order in (1, 2):
+        for n in sizes:
+            for plastic in (False, True):
+                # a yield stress low enough that the wave (50 m/s, ~2.4 GPa) yields everywhere it is strong
+                s = validate(block_scene(n, order, 3e8 if plastic else None), "bench-block")
+                t, steps = _time_steps(Simulation(s, build_plan(s)), seconds)
+                rows.append({"order": order, "cells": f"{n}^2", "plastic": plastic, "s_per_step": t,
+                             "Mcell_updates_per_s": n * n / t / 1e6, "steps": steps})
+    return rows
+
+
+def main(argv: list[str] | None = None) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    from .contact.bench_problem import bench_contact_solver
+
+    p = argparse.ArgumentParser(description="simcontact benchmarks (printed, not asserted)")
+    p.add_argument("--seconds", type=float, default=1.0, help="time per measurement")
+    p.add_argument("--quick", action="store_true", help="2D sizes up to 400^2 only")
+    args = p.parse_args(argv)
+    console = Console()
+
+    table = Table(title="1D layer step (die contact with friction)")
+    for col in ("order", "cells", "µs/step", "M cell-updates/s"):
+        table.add_column(col, justify="right")
+    for r in bench_layer(args.seconds):
+        table.add_row(str(r["order"]), str(r["cells"]), f"{r['s_per_step'] * 1e6:.1f}", f"{r['Mcell_updates_per_s']:.1f}")
+    console.print(table)
+
+    c = bench_contact_solver()
+    table = Table(title="contact solver, 20 000 random 2D die problems")
+    for col in ("variant", "solves/s", "inner mean", "inner max", "outer mean"):
+        table.add_column(col, justify="right")
+    table.add_row("frictionless (P_K only)", f"{c['frictionless_solves_per_s']:,.0f}", "-", "-", "-")
+    table.add_row("Coulomb, full", f"{c['friction_solves_per_s']:,.0f}", f"{c['friction_inner_mean']:.1f}",
+                  str(c["friction_inner_max"]), f"{c['friction_outer_mean']:.1f}")
+    table.add_row("Coulomb, diagonal sequence", f"{c['diagonal_solves_per_s']:,.0f}", f"{c['diagonal_inner_mean']:.1f}",
+                  str(c["diagonal_inner_max"]), f"{c['diagonal_outer_mean']:.1f}")
+    console.print(table)
+
+    sizes = (200, 400) if args.quick else (200, 400, 800, 1600)
+    table = Table(title="2D plane-strain step, periodic plane P wave")
+    for col in ("order", "cells", "plastic", "ms/step", "M cell-updates/s"):
+        table.add_column(col, justify="right")
+    for r in bench_block(args.seconds, sizes):
+        table.add_row(str(r["order"]), r["cells"], "yes" if r["plastic"] else "no", f"{r['s_per_step'] * 1e3:.2f}",
+                      f"{r['Mcell_updates_per_s']:.1f}")
+    console.print(table)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,31 @@
+"""Wave limiters phi(theta) of the high-resolution correction (named table, LeVeque's forms).
+
+``theta`` is the ratio of the upwind face's wave strength to this face's. ``phi = 1`` would be
+Lax–Wendroff (oscillatory at jumps); ``phi = 0`` the first-order Godunov scheme.
+"""
+
+from numba import njit
+
+
+@njit(cache=True)
+def minmod(theta):
+    return max(0.0, min(1.0, theta))
+
+
+@njit(cache=True)
+def mc(theta):
+    """Monotonized central (van Leer's MC)."""
+    return max(0.0, min(0.5 * (1.0 + theta), 2.0, 2.0 * theta))
+
+
+@njit(cache=True)
+def superbee(theta):
+    return max(0.0, min(1.0, 2.0 * theta), min(2.0, theta))
+
+
+@njit(cache=True)
+def van_leer(theta):
+    return (theta + abs(theta)) / (1.0 + abs(theta))
+
+
+LIMITERS = {"minmod": minmod, "mc": mc, "superbee": superbee, "van_leer": van_leer}
