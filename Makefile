@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/simcontact run configs/layer_slip.toml --overwrite
+	$(BIN)/simcontact run configs/machining.toml --overwrite
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -1,0 +1,39 @@
+"""`simcontact plot` draws what it says: files exist, are images, and bad requests fail clearly."""
+
+import pytest
+from typer.testing import CliRunner
+
+from simcontact.cli import app
+from simcontact.runner import run_scenario
+from simcontact.scenario import load_scenario
+
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def machining_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("plot") / "m.h5"
+    s = load_scenario("configs/machining.toml", ["bodies.specimen.cells=[120, 15]", "end_time=1e-5",
+                                                 "output.interval=2.5e-6"])
+    run_scenario(s, out=out)
+    return out
+
+
+@pytest.mark.parametrize("args", [["--field", "yielding", "--times", "2.5e-6,1e-5"],
+                                  ["--field", "mises"], ["--kind", "contact"], ["--kind", "energy"]])
+def test_plot_writes_png(machining_run, tmp_path, args):
+    out = tmp_path / "fig.png"
+    r = runner.invoke(app, ["plot", str(machining_run), str(machining_run), *args, "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert out.stat().st_size > 10_000
+
+
+def test_plot_bad_field_is_a_clear_error(machining_run, tmp_path):
+    r = runner.invoke(app, ["plot", str(machining_run), "--field", "temperature", "--out", str(tmp_path / "x.png")])
+    assert r.exit_code == 2 and "no variable 'temperature'" in r.output
+
+
+def test_plot_missing_run(tmp_path):
+    r = runner.invoke(app, ["plot", str(tmp_path / "none.h5")])
+    assert r.exit_code == 2 and "no such run file" in r.output
