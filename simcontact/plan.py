@@ -22,6 +22,7 @@ STAGE_TITLES = {
     "symmetry": "plane of symmetry",
     "periodic": "periodic sides",
     "die_contact": "rigid-die contact",
+    "body_contact": "two-body contact",
     "coulomb_friction": "Coulomb friction",
     "plastic_correction": "plastic correction",
 }
@@ -73,6 +74,7 @@ def build_plan(s: Scenario) -> Plan:
     """The stages ``s`` needs, each with its reason, in execution order."""
     entries: list[PlanEntry] = []
     contact_sides = {(c.body, c.side): name for name, c in s.contacts.items()}
+    contact_sides.update({(c.other_body, c.other_side): name for name, c in s.contacts.items() if c.is_two_body})
     order = "first-order" if s.solver.order == 1 else f"second-order ({s.solver.limiter} limiter)"
     for name, body in s.bodies.items():
         key = f"bodies.{name}"
@@ -104,12 +106,18 @@ def build_plan(s: Scenario) -> Plan:
                                          f"{key}.sides.{side}.kind = {cond.kind!r}"))
     for cname, c in s.contacts.items():
         key = f"contacts.{cname}"
-        die = s.dies[c.die]
-        moving = die.motion.velocity != (0.0, 0.0) or die.motion.angular_velocity != 0.0
-        motion = "moving" if moving else "fixed"
-        entries.append(PlanEntry("die_contact", key,
-                                 f"{key} puts bodies.{c.body} side {c.side} against dies.{c.die} "
-                                 f"({die.kind}, {motion}); problem (2.1) per boundary point"))
+        if c.is_two_body:
+            entries.append(PlanEntry("body_contact", key,
+                                     f"{key} puts bodies.{c.body} side {c.side} against bodies.{c.other_body} "
+                                     f"side {c.other_side}; problem (2.1) with m = 2d, closest-point pairing, "
+                                     "two passes averaged"))
+        else:
+            die = s.dies[c.die]
+            moving = die.motion.velocity != (0.0, 0.0) or die.motion.angular_velocity != 0.0
+            motion = "moving" if moving else "fixed"
+            entries.append(PlanEntry("die_contact", key,
+                                     f"{key} puts bodies.{c.body} side {c.side} against dies.{c.die} "
+                                     f"({die.kind}, {motion}); problem (2.1) per boundary point"))
         if c.friction > 0:
             entries.append(PlanEntry("coulomb_friction", key,
                                      f"{key}.friction = {c.friction:g} > 0: successive approximation + Uzawa "

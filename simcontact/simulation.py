@@ -21,6 +21,7 @@ from .plan import Plan
 from .scenario.models import Scenario
 from .stages.base import Stage
 from .stages.boundaries import FreeSurface, Periodic, PrescribedTraction, PrescribedVelocity, Symmetry
+from .stages.body_contact import BodyContact
 from .stages.die_contact import DieContact
 from .stages.elastic import Displacement, ElasticUpdate
 from .stages.plastic import PlasticCorrection
@@ -62,7 +63,7 @@ class Simulation:
         self.boundary: dict[str, list[Stage]] = {"x": [], "y": []}
         self.sweeps: list[ElasticUpdate] = []
         self.post: list[Stage] = []
-        self.contacts: dict[str, DieContact] = {}
+        self.contacts: dict[str, DieContact | BodyContact] = {}
         self.plastic: dict[str, PlasticCorrection] = {}
         self._build()
         # (axis, fraction of dt): Godunov splitting for first order, Strang for second order
@@ -106,6 +107,14 @@ class Simulation:
                 friction = c.friction if self.plan.has("coulomb_friction", e.target) else None
                 die = RigidDie(s.dies[c.die], facing_side=c.side)
                 stage = DieContact(e.target, self.bodies[c.body], c.side, die, friction, s.solver)
+                self.contacts[cname] = stage
+                self.boundary[stage.phase].append(stage)
+            elif e.stage == "body_contact":
+                cname = e.target.split(".")[1]
+                c = s.contacts[cname]
+                friction = c.friction if self.plan.has("coulomb_friction", e.target) else None
+                stage = BodyContact(e.target, self.bodies[c.body], c.side, self.bodies[c.other_body],
+                                    c.other_side, friction, s.solver)
                 self.contacts[cname] = stage
                 self.boundary[stage.phase].append(stage)
             elif e.stage == "plastic_correction":
@@ -163,8 +172,9 @@ class Simulation:
             k, s_ = energies(b.flat, b.material.density, b.material.lam, b.material.mu, b.cell_volume)
             ke += k
             se += s_
-        fx = sum(c.force[0] for c in self.contacts.values())
-        fy = sum(c.force[1] for c in self.contacts.values())
+        # the total contact force on the bodies comes from the dies: two-body forces cancel
+        fx = sum(c.force[0] for c in self.contacts.values() if isinstance(c, DieContact))
+        fy = sum(c.force[1] for c in self.contacts.values() if isinstance(c, DieContact))
         return HistoryRow(ke, se, self._work("plastic_work"), self._work("friction_work"),
                           self._work("external_work"), fx, fy,
                           max((c.max_iterations for c in self.contacts.values()), default=0),

@@ -144,3 +144,20 @@ def periodic_faces(v0a, t0a, v0b, t0b, n1, n2, z1, z2, wa, ta, wb, tb):
         ta[0, k] = -s0
         ta[1, k] = -s1
     return 0.0
+
+
+@njit(cache=True)
+def traction_field_side(v0, t0, n1, n2, z1, z2, traction, w, t):
+    """Given traction per point ``traction`` (2, n) Pa: ``w = v0 + Z^{-1} (T - t0)``, ``t = T``.
+    Returns ``sum(t.w)``."""
+    power = 0.0
+    for k in range(v0.shape[1]):
+        d0 = traction[0, k] - t0[0, k]
+        d1 = traction[1, k] - t0[1, k]
+        dn = d0 * n1 + d1 * n2
+        t[0, k] = traction[0, k]
+        t[1, k] = traction[1, k]
+        w[0, k] = v0[0, k] + dn * n1 / z1 + (d0 - dn * n1) / z2
+        w[1, k] = v0[1, k] + dn * n2 / z1 + (d1 - dn * n2) / z2
+        power += t[0, k] * w[0, k] + t[1, k] * w[1, k]
+    return power

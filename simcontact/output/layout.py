@@ -72,6 +72,10 @@ def build_layout(sim: Simulation) -> list[GroupLayout]:
                                   (Axis("point", np.arange(n, dtype=np.int32), "1", "contact point index"),),
                                   variables, aux))
     hist = tuple(Variable(n, (), u, ln, dtype=dt) for n, u, ln, dt in history_meta(sim.scenario.dimension))
+    force_units = "N/m^2" if sim.scenario.dimension == 1 else "N/m"
+    for cname in sim.contacts:
+        hist += (Variable(f"{cname}_force_x", (), force_units, f"contacts.{cname}: force on bodies.{sim.scenario.contacts[cname].body}, x"),
+                 Variable(f"{cname}_force_y", (), force_units, f"contacts.{cname}: force on bodies.{sim.scenario.contacts[cname].body}, y"))
     groups.append(GroupLayout("history", (), hist))
     return groups
 
@@ -89,4 +93,7 @@ def frame(sim: Simulation) -> dict[str, dict[str, np.ndarray]]:
         }
     row = sim.history_row()
     out["history"] = {k: np.asarray(v) for k, v in vars(row).items()}
+    for cname, c in sim.contacts.items():
+        out["history"][f"{cname}_force_x"] = np.float64(c.force[0])
+        out["history"][f"{cname}_force_y"] = np.float64(c.force[1])
     return out

@@ -28,6 +28,10 @@ def check_scene(s: Scenario) -> list[str]:
                 if other is None or other.kind != "periodic":
                     problems.append(f"bodies.{name}.sides.{side}.kind: periodic needs "
                                     f"bodies.{name}.sides.{OPPOSITE[side]}.kind = \"periodic\" too")
+    names = list(s.bodies)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            problems += _check_overlap(s, a, b)
     claimed: dict[tuple[str, str], str] = {}
     for cname, c in s.contacts.items():
         key = f"contacts.{cname}"
@@ -46,6 +50,9 @@ def check_scene(s: Scenario) -> list[str]:
         if c.side in body.sides:
             problems.append(f"{key}.side: bodies.{c.body}.sides.{c.side} also sets a boundary condition; "
                             "a contact side takes none (it is free while the gap is open)")
+        if c.is_two_body:
+            problems += _check_two_body(s, key, cname, c, claimed)
+            continue
         die = s.dies.get(c.die)
         if die is None:
             problems.append(f"{key}.die: unknown die {c.die!r} (dies: {', '.join(s.dies) or 'none declared'})")
@@ -59,6 +66,53 @@ def check_scene(s: Scenario) -> list[str]:
         else:
             problems += _check_block_die(c.body, body, c.die, die)
     return problems
+
+
+def _check_two_body(s: Scenario, key: str, cname: str, c, claimed: dict) -> list[str]:
+    """The other body and side exist, face the first side, are not claimed twice, and the two
+    bodies do not overlap at t = 0."""
+    other = s.bodies.get(c.other_body)
+    if other is None:
+        return [f"{key}.other_body: unknown body {c.other_body!r} (bodies: {', '.join(s.bodies)})"]
+    if c.other_body == c.body:
+        return [f"{key}.other_body: a body cannot be in contact with itself here"]
+    sides = SIDES_1D if isinstance(other, Layer) else SIDES_2D
+    if c.other_side not in sides:
+        return [f"{key}.other_side: {c.other_side!r} is not a side of a {other.kind} (allowed: {', '.join(sides)})"]
+    if OPPOSITE[c.side] != c.other_side:
+        return [f"{key}.other_side: {c.other_side!r} does not face side {c.side!r} "
+                f"(allowed: {OPPOSITE[c.side]!r})"]
+    problems = []
+    if (c.other_body, c.other_side) in claimed:
+        problems.append(f"{key}.other_side: {c.other_body}.{c.other_side} is already the contact side of "
+                        f"contacts.{claimed[(c.other_body, c.other_side)]}")
+    claimed[(c.other_body, c.other_side)] = cname
+    if c.other_side in other.sides:
+        problems.append(f"{key}.other_side: bodies.{c.other_body}.sides.{c.other_side} also sets a boundary "
+                        "condition; a contact side takes none")
+    return problems
+
+
+def _box(body) -> tuple[float, float, float, float, float]:
+    """Extent (x0, x1, y0, y1) of a body at t = 0 and its smallest cell size."""
+    if isinstance(body, Layer):
+        x0 = body.position
+        return x0, x0 + body.thickness, -1.0, 1.0, body.thickness / body.cells
+    x0, y0 = body.origin
+    h = min(body.width / body.cells[0], body.height / body.cells[1])
+    return x0, x0 + body.width, y0, y0 + body.height, h
+
+
+def _check_overlap(s: Scenario, a: str, b: str) -> list[str]:
+    ax0, ax1, ay0, ay1, ha = _box(s.bodies[a])
+    bx0, bx1, by0, by1, hb = _box(s.bodies[b])
+    tol = OVERLAP_TOLERANCE_CELLS * min(ha, hb)
+    ox = min(ax1, bx1) - max(ax0, bx0)
+    oy = min(ay1, by1) - max(ay0, by0)
+    if ox > tol and oy > tol:
+        return [f"bodies.{a}, bodies.{b}: the bodies overlap at t = 0 by {min(ox, oy):.3g} m "
+                f"(allowed: touching, overlap <= {tol:.2g} m)"]
+    return []
 
 
 def _check_block_die(body_name: str, body, die_name: str, die) -> list[str]:

@@ -261,14 +261,38 @@ Die = Annotated[Union[PlaneDie, HalfPlaneDie, CircleDie, PolygonDie], Field(disc
 
 
 # --------------------------------------------------------------------------- contacts
-class DieContact(_Model):
-    """A side of a body that may touch a rigid die, with Coulomb friction."""
+class Contact(_Model):
+    """A side of a body that may touch a rigid die or a side of another body, with Coulomb friction.
+
+    Give ``die`` for body-die contact, or ``other_body`` and ``other_side`` for two deformable
+    bodies (the paper's inequality (1.6)); exactly one of the two.
+    """
 
     body: str = Field(description="name of a [bodies.*] table")
     side: str = Field(description="side of that body: left, right (1D); bottom, top too (2D)")
-    die: str = Field(description="name of a [dies.*] table")
+    die: str | None = Field(default=None, description="name of a [dies.*] table (body-die contact)")
+    other_body: str | None = Field(default=None, description="the other body (two-body contact)")
+    other_side: str | None = Field(default=None,
+                                   description="the other body's side facing ``side`` (two-body contact)")
     friction: float = Field(default=0.0, ge=0, description="Coulomb friction coefficient f (0 = frictionless)",
                             json_schema_extra=_unit("1"))
+
+    @model_validator(mode="after")
+    def _die_or_body(self) -> "Contact":
+        if (self.die is None) == (self.other_body is None):
+            raise ValueError("give either die (body-die contact) or other_body and other_side (two bodies)")
+        if self.other_body is not None and self.other_side is None:
+            raise ValueError("other_body needs other_side")
+        if self.die is not None and self.other_side is not None:
+            raise ValueError("other_side belongs to a two-body contact; this contact names a die")
+        return self
+
+    @property
+    def is_two_body(self) -> bool:
+        return self.other_body is not None
+
+
+DieContact = Contact  # the name used before two-body contact existed
 
 
 # --------------------------------------------------------------------------- solver, output
@@ -322,7 +346,7 @@ class Scenario(_Model):
     materials: dict[str, Material] = Field(min_length=1, description="named materials")
     bodies: dict[str, Body] = Field(min_length=1, description="named bodies")
     dies: dict[str, Die] = Field(default_factory=dict, description="named rigid dies")
-    contacts: dict[str, DieContact] = Field(default_factory=dict, description="named contacts")
+    contacts: dict[str, Contact] = Field(default_factory=dict, description="named contacts")
     solver: Solver = Field(default_factory=Solver, description="solver settings")
     output: Output = Field(default_factory=Output, description="output settings")
 

@@ -1,0 +1,142 @@
+"""Two-body contact stage: a side of body ``+`` against the facing side of body ``-``.
+
+Symmetric two-pass treatment: each side is master once (:func:`body_contact_pass`), the two
+passes' tractions are averaged on each side, and each side's face velocity follows from its
+averaged traction through the boundary contract ``w = v0 + Z^{-1}(t - t0)``. Every pass puts
+equal and opposite forces on the two bodies, so their average does too: total momentum is
+conserved to round-off. On matching grids the two passes agree and the average changes nothing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..bodies import GridBody
+from ..contact.body_contact import body_contact_pass, coulomb_pair, frictionless_pair
+from ..kernels.boundary import face_state, traction_field_side
+from ..scenario.models import Solver
+from .base import Stage
+
+
+class _Side:
+    """Per-side arrays of the contact: deformed points, accumulated tractions, pass outputs."""
+
+    def __init__(self, body: GridBody, side: str):
+        self.body = body
+        self.name = side
+        self.side = body.sides[side]
+        n = self.side.x.shape[0]
+        self.n = n
+        self.u_face = np.zeros((2, n))
+        self.x = np.zeros(n)
+        self.y = np.zeros(n)
+        self.t_own = np.zeros((2, n))  # traction from the pass where this side is master
+        self.t_other = np.zeros((2, n))  # traction from the pass where it is slave
+        self.traction = np.zeros((2, n))
+        self.pressure = np.zeros(n)
+        self.shear = np.zeros(n)
+        self.gap = np.zeros(n)
+        self.slip = np.zeros(n)
+        self.state = np.zeros(n, dtype=np.int8)
+        self.iterations = np.zeros(n, dtype=np.int32)
+        self.n_hat = np.zeros((2, n))
+        self.dual = np.zeros((4, n))
+        self.axis = 0 if side in ("bottom", "top") else 1
+        self.half_spacing = 0.5 * (body.dx if self.axis == 0 else body.dy)
+        m = body.material
+        self.z1, self.z2 = m.z1, m.z2
+
+    def prepare(self) -> None:
+        s = self.side
+        face_state(self.body.q, s.code, s.face_state_velocity, s.face_state_traction)
+        np.add(s.x, self.u_face[0], out=self.x)
+        np.add(s.y, self.u_face[1], out=self.y)
+        self.t_own[...] = 0.0
+        self.t_other[...] = 0.0
+
+
+class BodyContact(Stage):
+    stage = "body_contact"
+
+    def __init__(self, target: str, body_a: GridBody, side_a: str, body_b: GridBody, side_b: str,
+                 friction: float | None, solver: Solver):
+        super().__init__(target)
+        self.a = _Side(body_a, side_a)
+        self.b = _Side(body_b, side_b)
+        self.phase = "x" if side_a in ("left", "right") else "y"
+        self.friction = friction
+        self.solve = frictionless_pair if friction is None else coulomb_pair
+        self.f = 0.0 if friction is None else friction
+        self.eps = solver.contact_tolerance
+        self.tau = 0.0 if solver.uzawa_tau == "auto" else float(solver.uzawa_tau)
+        self.max_outer = solver.max_outer_iterations
+        self.max_inner = solver.max_inner_iterations
+        self.diagonal = solver.diagonal_sequence
+        self._scratch = np.zeros((16, 4))
+        self._work = np.zeros((8, 4))
+        self.force = np.zeros(2)  # on body a
+        self.max_iterations = 0
+        self.unconverged = 0
+        self.work = {"friction_work": 0.0}
+        # what the output layout reads (the points of body a)
+        self.n_points = self.a.n
+        self.side = self.a.side
+
+    def _pass(self, master: _Side, slave: _Side, t_master, t_slave, dt):
+        ms, ss = master.side, slave.side
+        return body_contact_pass(
+            self.solve, master.x, master.y, ms.face_state_velocity, ms.face_state_traction,
+            ms.normal[0], ms.normal[1], master.z1, master.z2, ms.face_area,
+            slave.x, slave.y, ss.face_state_velocity, ss.face_state_traction, ss.normal[0], ss.normal[1],
+            slave.z1, slave.z2, ss.face_area, master.axis, slave.half_spacing,
+            dt, self.f, self.eps, self.tau, self.max_outer, self.max_inner, self.diagonal,
+            t_master, t_slave, master.pressure, master.shear, master.gap, master.slip, master.state,
+            master.iterations, master.n_hat, master.dual, self._scratch, self._work)
+
+    def apply(self, t: float, dt: float) -> None:
+        a, b = self.a, self.b
+        a.prepare()
+        b.prepare()
+        fp_a, fx, fy, it_a, bad_a = self._pass(a, b, a.t_own, b.t_other, dt)
+        fp_b, _, _, it_b, bad_b = self._pass(b, a, b.t_own, a.t_other, dt)
+        for s in (a, b):
+            np.add(s.t_own, s.t_other, out=s.traction)
+            s.traction *= 0.5
+            side = s.side
+            traction_field_side(side.face_state_velocity, side.face_state_traction, side.normal[0], side.normal[1],
+                                s.z1, s.z2, s.traction, side.velocity, side.traction)
+            s.u_face += dt * side.velocity
+        # Output: body a's points as solved in the pass where a is master (each pass is an exact
+        # solution of (2.1), so it obeys the Coulomb law); the applied traction is the average of
+        # both passes, which differs only where the two surfaces' normals differ (edges).
+        area = a.side.face_area
+        self.force[0] = float(a.traction[0].sum()) * area
+        self.force[1] = float(a.traction[1].sum()) * area
+        self.work["friction_work"] += 0.5 * (fp_a + fp_b) * dt
+        self.max_iterations = max(self.max_iterations, it_a, it_b)
+        self.unconverged += bad_a + bad_b
+
+    # the output layout reads these as for a die contact
+    @property
+    def pressure(self):
+        return self.a.pressure
+
+    @property
+    def shear(self):
+        return self.a.shear
+
+    @property
+    def gap(self):
+        return self.a.gap
+
+    @property
+    def slip(self):
+        return self.a.slip
+
+    @property
+    def state(self):
+        return self.a.state
+
+    @property
+    def iterations(self):
+        return self.a.iterations
