@@ -43,6 +43,7 @@ class HistoryRow:
     contact_force_y: float
     max_iterations: int
     unconverged_solves: int
+    contact_iterations: int
 
 
 def _side_of(target: str) -> tuple[str, str]:
@@ -178,7 +179,8 @@ class Simulation:
         return HistoryRow(ke, se, self._work("plastic_work"), self._work("friction_work"),
                           self._work("external_work"), fx, fy,
                           max((c.max_iterations for c in self.contacts.values()), default=0),
-                          sum(c.unconverged for c in self.contacts.values()))
+                          sum(c.unconverged for c in self.contacts.values()),
+                          sum(c.total_iterations for c in self.contacts.values()))
 
     def reset_output_window(self) -> None:
         """Start a new output interval: yielding flags and iteration maxima restart."""

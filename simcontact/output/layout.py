@@ -44,6 +44,7 @@ def history_meta(dimension: int) -> tuple[tuple[str, str, str, str], ...]:
         ("contact_force_y", force, "total contact force on the bodies, y", "f8"),
         ("max_iterations", "1", "largest Uzawa iteration count since the previous output", "i4"),
         ("unconverged_solves", "1", "contact solves that missed the tolerance since t = 0", "i4"),
+        ("contact_iterations", "1", "Uzawa iterations of all contact solves since t = 0", "i8"),
     )
 
 

@@ -342,6 +342,9 @@ class Scenario(_Model):
     """A whole simcontact scenario."""
 
     name: str | None = Field(default=None, description="scenario name; default the file name without .toml")
+    exact_solution: Literal["layer", "bars", "plane_wave", "hertz"] | None = Field(
+        default=None, description="the exact solution this scene has, used by `simcontact accuracy`; "
+                                  "unset = errors against the finest run")
     end_time: float = Field(gt=0, description="simulated time at which the run ends", json_schema_extra=_unit("s"))
     materials: dict[str, Material] = Field(min_length=1, description="named materials")
     bodies: dict[str, Body] = Field(min_length=1, description="named bodies")

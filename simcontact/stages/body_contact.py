@@ -77,6 +77,7 @@ class BodyContact(Stage):
         self.force = np.zeros(2)  # on body a
         self.max_iterations = 0
         self.unconverged = 0
+        self.total_iterations = 0  # Uzawa iterations of both passes, whole run
         self.work = {"friction_work": 0.0}
         # what the output layout reads (the points of body a)
         self.n_points = self.a.n
@@ -115,6 +116,8 @@ class BodyContact(Stage):
         self.work["friction_work"] += 0.5 * (fp_a + fp_b) * dt
         self.max_iterations = max(self.max_iterations, it_a, it_b)
         self.unconverged += bad_a + bad_b
+        if self.friction is not None:
+            self.total_iterations += int(a.iterations.sum()) + int(b.iterations.sum())
 
     # the output layout reads these as for a die contact
     @property

@@ -49,6 +49,7 @@ class DieContact(Stage):
         self.force = np.zeros(2)  # force on the body in the last step (N/m^2 in 1D, N/m in 2D)
         self.max_iterations = 0  # since the last output
         self.unconverged = 0  # solves that missed the tolerance, whole run
+        self.total_iterations = 0  # Uzawa iterations, whole run
         self.work = {"friction_work": 0.0, "external_work": 0.0}
         if friction is None:
             self._scratch = np.zeros((8, 2))
@@ -86,3 +87,5 @@ class DieContact(Stage):
         self.force[0], self.force[1] = fx * area, fy * area
         self.max_iterations = max(self.max_iterations, max_it)
         self.unconverged += unconverged
+        if self.friction is not None:
+            self.total_iterations += int(self.iterations.sum())

@@ -47,7 +47,7 @@ def test_oblique_plane_wave_converges_at_first_order(kind):
     assert rates.min() > 0.85, (e, rates)
 
 
-def _oblique_block(friction: float, cells_y: int = 20, width_cells: int = 200):
+def _oblique_block(friction: float, cells_y: int = 20, width_cells: int = 200, order: int = 1):
     vn0, vt0 = 10.0, 5.0
     h = 0.01
     w = h * width_cells / cells_y
@@ -57,15 +57,16 @@ def _oblique_block(friction: float, cells_y: int = 20, width_cells: int = 200):
                              "cells": [width_cells, cells_y], "initial_velocity": [vt0, -vn0]}},
             "dies": {"floor": {"kind": "half_plane", "point": [0.0, 0.0], "normal": [0.0, 1.0]}},
             "contacts": {"c": {"body": "b", "side": "bottom", "die": "floor", "friction": friction}},
-            "solver": {"cfl": 1.0}, "output": {"every_steps": 5}}
+            "solver": {"cfl": 1.0, "order": order}, "output": {"every_steps": 5}}
 
 
+@pytest.mark.parametrize("order", [1, 2])
 @pytest.mark.parametrize("friction", [0.1, 0.5])
-def test_oblique_block_on_flat_die_matches_layer(run_data, friction):
+def test_oblique_block_on_flat_die_matches_layer(run_data, friction, order):
     """A block striking a flat die obliquely, uniform over its width, rebounds in its middle
     (farther than 1.5 tc c1 from the free edges) with the 1D layer's exact mean velocities, to
     round-off: at CFL 1 with dx = dy, edge disturbances move at most one cell per sweep."""
-    data = _oblique_block(friction)
+    data = _oblique_block(friction, order=order)
     res, tree = run_data(data)
     b = tree["bodies/b"].ds.isel(time=-1)
     mid = b.v1.x.size // 2
@@ -81,7 +82,7 @@ def test_oblique_block_on_flat_die_matches_layer(run_data, friction):
     assert_energy_bound(tree)
 
 
-def _indent(friction: float, yield_stress: float | None = None, velocity=(0.0, -20.0), nx=80, ny=40):
+def _indent(friction: float, yield_stress: float | None = None, velocity=(0.0, -20.0), nx=80, ny=40, order=1):
     mat = dict(STEEL)
     if yield_stress:
         mat["yield_stress"] = yield_stress
@@ -92,13 +93,14 @@ def _indent(friction: float, yield_stress: float | None = None, velocity=(0.0, -
             "dies": {"tool": {"kind": "circle", "center": [0.0, 0.03], "radius": 0.01,
                               "motion": {"velocity": list(velocity)}}},
             "contacts": {"c": {"body": "b", "side": "top", "die": "tool", "friction": friction}},
-            "solver": {"cfl": 0.9}, "output": {"every_steps": 10}}
+            "solver": {"cfl": 0.9, "order": order}, "output": {"every_steps": 10}}
 
 
-def test_symmetric_indentation_gives_symmetric_result(run_data):
+@pytest.mark.parametrize("order", [1, 2])
+def test_symmetric_indentation_gives_symmetric_result(run_data, order):
     """A cylinder pressed straight down into the middle of a block, with friction and plasticity:
     the fields are mirror-symmetric about x = 0 to round-off (relative 1e-9)."""
-    res, tree = run_data(_indent(0.3, yield_stress=4e8))
+    res, tree = run_data(_indent(0.3, yield_stress=4e8, order=order))
     b = tree["bodies/b"].ds.isel(time=-1)
     for name, parity in (("v1", -1), ("v2", 1), ("s11", 1), ("s22", 1), ("s12", -1), ("eps_p", 1)):
         f = b[name].values
@@ -107,12 +109,13 @@ def test_symmetric_indentation_gives_symmetric_result(run_data):
         assert np.abs(f - parity * f[:, ::-1]).max() <= 1e-9 * scale, name
 
 
+@pytest.mark.parametrize("order", [1, 2])
 @pytest.mark.parametrize("friction", [0.0, 0.3, 0.8])
-def test_oblique_indentation_keeps_contact_laws(run_data, friction):
+def test_oblique_indentation_keeps_contact_laws(run_data, friction, order):
     """A cylinder driven obliquely into an elastic–plastic block: all fields finite, no
     penetration beyond 1e-3 of a cell (curvature error of the linearised constraint), pressure
     >= 0, |shear| <= f p, shear opposing slip, energy within the initial plus external work."""
-    res, tree = run_data(_indent(friction, yield_stress=4e8, velocity=(10.0, -20.0)))
+    res, tree = run_data(_indent(friction, yield_stress=4e8, velocity=(10.0, -20.0), order=order))
     assert res.status == "completed", res.message
     assert_finite(tree)
     assert_contact_laws(tree, {"c": friction}, gap_tol=1e-3 * 0.04 / 80)

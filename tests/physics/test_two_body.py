@@ -14,7 +14,7 @@ ALUMINIUM = {"density": 2700.0, "youngs_modulus": 70e9, "poissons_ratio": 0.33}
 
 
 def _bars(va, vb, la=0.01, lb=0.01, mat_a=STEEL, mat_b=STEEL, friction=0.0, cells_a=100, cells_b=100,
-          end=1.5 * 2 * 0.01 / 6001.3, swap=False, every=1, cfl=1.0):
+          end=1.5 * 2 * 0.01 / 6001.3, swap=False, every=1, cfl=1.0, order=1):
     contact = {"body": "a", "side": "right", "other_body": "b", "other_side": "left", "friction": friction}
     if swap:
         contact = {"body": "b", "side": "left", "other_body": "a", "other_side": "right", "friction": friction}
@@ -23,7 +23,7 @@ def _bars(va, vb, la=0.01, lb=0.01, mat_a=STEEL, mat_b=STEEL, friction=0.0, cell
                              "initial_velocity": list(va)},
                        "b": {"kind": "layer", "material": "mb", "thickness": lb, "cells": cells_b, "position": la,
                              "initial_velocity": list(vb)}},
-            "contacts": {"c": contact}, "solver": {"cfl": cfl}, "output": {"every_steps": every}}
+            "contacts": {"c": contact}, "solver": {"cfl": cfl, "order": order}, "output": {"every_steps": every}}
 
 
 def _momentum(tree, names, dens):
@@ -35,11 +35,12 @@ def _momentum(tree, names, dens):
     return total
 
 
-def test_equal_bars_exchange_velocities(run_data):
+@pytest.mark.parametrize("order", [1, 2])
+def test_equal_bars_exchange_velocities(run_data, order):
     """Two equal bars meeting at +v and -v separate after exactly 2L/c1 with their velocities
     exchanged (round-off: CFL 1, one cell per step); pressure Z1 v meanwhile; momentum and
     energy conserved to round-off."""
-    res, tree = run_data(_bars((10.0, 0.0), (-10.0, 0.0)))
+    res, tree = run_data(_bars((10.0, 0.0), (-10.0, 0.0), order=order))
     a = tree["bodies/a"].ds.isel(time=-1)
     b = tree["bodies/b"].ds.isel(time=-1)
     assert float(a.v1.mean()) == pytest.approx(-10.0, rel=1e-12)
@@ -136,7 +137,7 @@ def test_swapping_plus_and_minus_changes_nothing_1d(run_data):
             assert np.allclose(x1, x2, rtol=1e-12, atol=1e-9 * np.abs(x1).max())
 
 
-def _blocks(friction, nxb=200, offset=0.0, swap=False, cfl=1.0):
+def _blocks(friction, nxb=200, offset=0.0, swap=False, cfl=1.0, order=1):
     h, w = 0.01, 0.1
     contact = {"body": "a", "side": "top", "other_body": "b", "other_side": "bottom", "friction": friction}
     if swap:
@@ -145,7 +146,7 @@ def _blocks(friction, nxb=200, offset=0.0, swap=False, cfl=1.0):
             "bodies": {"a": {"kind": "block", "material": "m", "width": w, "height": h, "cells": [200, 20]},
                        "b": {"kind": "block", "material": "m", "width": w, "height": h, "cells": [nxb, 20],
                              "origin": [offset, h], "initial_velocity": [5.0, -10.0]}},
-            "contacts": {"c": contact}, "solver": {"cfl": cfl}, "output": {"every_steps": 5}}
+            "contacts": {"c": contact}, "solver": {"cfl": cfl, "order": order}, "output": {"every_steps": 5}}
 
 
 def _middle_means(tree):
@@ -158,14 +159,15 @@ def _middle_means(tree):
     return out
 
 
+@pytest.mark.parametrize("order", [1, 2])
 @pytest.mark.parametrize("friction", [0.1, 0.5])
-def test_block_on_block_matches_1d(run_data, friction):
+def test_block_on_block_matches_1d(run_data, friction, order):
     """A block (5, -10) m/s striking a block at rest, uniform over the width: in the middle
     (beyond 1.5 tc c1 from the edges) the normal velocities are exchanged and the tangential
     ones change by f * 10 m/s (slip) or (c2/c1) * 5 m/s (stick), as in 1D, to round-off on
     matching grids; contact laws, momentum and energy hold."""
     m = Material(**STEEL)
-    res, tree = run_data(_blocks(friction))
+    res, tree = run_data(_blocks(friction, order=order))
     change = friction * 10.0 if friction < 0.267 else m.c2 / m.c1 * 5.0
     mm = _middle_means(tree)
     assert mm["a"] == pytest.approx((change, -10.0), abs=1e-9)
