@@ -8,6 +8,7 @@ stops it with ``status = failed`` and the step, time, body and cell in ``status_
 from __future__ import annotations
 
 import signal
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -86,10 +87,13 @@ def run_scenario(scenario: Scenario, out: Path | None = None, overwrite: bool = 
     def on_signal(signum, _frame):
         stop["signal"] = signal.Signals(signum).name
 
-    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    # handlers can only be installed from the main thread (a dask worker runs us elsewhere)
+    previous = {}
     status, message = "completed", ""
     start = time.perf_counter()
     try:
+        if threading.current_thread() is threading.main_thread():
+            previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
         writer.write(sim.t, frame(sim))
         sim.reset_output_window()
         end = scenario.end_time

@@ -486,7 +486,9 @@ class RunWriter:
                     f.flush()
             finally:
                 f.close()
-        with h5py.File(self.path, "r+", libver=LIBVER) as f2:
+        # locking=False: a reader that still has the file open (a user watching the run with
+        # open_run) must not stop the run from recording how it ended
+        with h5py.File(self.path, "r+", libver=LIBVER, locking=False) as f2:
             for k, v in converted.items():
                 if k in f2.attrs and type(_plain(f2.attrs[k])) is type(_plain(v)):
                     f2.attrs.modify(k, v)  # in place: keeps the attribute order
