@@ -229,3 +229,4 @@ def solver_study_cmd(eps: Annotated[str, typer.Option(help="contact tolerances e
 
 def main() -> None:  # pragma: no cover
     app()
+from . import cli_sweep  # noqa: E402,F401  (registers sweep, collect)

@@ -1,0 +1,231 @@
+"""Collect the summary quantities of many runs into one ``xarray.Dataset``.
+
+The dimensions are the swept keys (``by``; default: the dotted keys of the resolved scenario,
+read from each file's ``scenario_toml``, whose values differ between the runs), each with the
+sorted distinct values as its coordinate. A combination that no run has is NaN (status
+``"missing"``). Per run, from its last output time:
+
+- ``v1_mean_<body>``, ``v2_mean_<body>``: mean of ``v1``, ``v2`` over the cells of each body
+  (the grid is uniform, so this is the mean velocity of the body), m/s;
+- ``peak_contact_force``: max over the output times of ``|(contact_force_x, contact_force_y)|``
+  from ``/history`` (N/m^2 for a layer, N/m for a block);
+- plastic zone, cells with ``eps_p > 0`` (zero when the plan has no plastic correction):
+  ``plastic_zone_area_<body>`` for a 2D block, the number of such cells times ``dx * dy``
+  (from the ``x``/``y`` coordinates), m^2 per unit depth; ``plastic_zone_fraction_<body>`` for
+  a 1D layer, the fraction of the thickness that has yielded (number of cells / cells), 1;
+- ``friction_work``: the last ``/history/friction_work`` value (J/m^2 or J/m);
+- ``wall_time_s``, ``steps`` (as float, so that a missing run is NaN), ``status`` (string).
+
+A coordinate is numeric when every run's value is a number (float64, or int64 when all are
+integers), boolean when all are booleans, and otherwise the TOML text of the value (a run that
+lacks the key reads ``unset``).
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..output.writer import open_run, read_status
+from .naming import canonical_toml
+
+UNSET = "unset"
+MISSING = "missing"
+
+
+class CollectError(ValueError):
+    def __init__(self, problems: list[str]):
+        self.problems = problems
+        super().__init__("\n".join(problems))
+
+
+@dataclass
+class RunSummary:
+    path: Path
+    keys: dict[str, Any]                      # dotted key -> value, from scenario_toml
+    values: dict[str, float] = field(default_factory=dict)
+    attrs: dict[str, dict[str, str]] = field(default_factory=dict)  # variable -> units, long_name
+    status: str = ""
+
+
+def flatten(table: dict, prefix: str = "") -> dict[str, Any]:
+    """``{"a": {"b": 1}}`` -> ``{"a.b": 1}``; arrays stay values."""
+    out: dict[str, Any] = {}
+    for k, v in table.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(flatten(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
+def _last(da) -> np.ndarray:
+    return np.asarray(da.isel(time=-1).values, dtype=float)
+
+
+def summarize(path: str | Path) -> RunSummary:
+    """The summary quantities of one run file (finished, running or killed)."""
+    path = Path(path)
+    st = read_status(path)
+    keys = flatten(tomllib.loads(st.get("scenario_toml", "")))
+    s = RunSummary(path=path, keys=keys, status=str(st.get("status", "")))
+    tree = open_run(path)
+    try:
+        bodies = tree["bodies"].children if "bodies" in tree.children else {}
+        for name, node in bodies.items():
+            ds = node.ds
+            n = ds.sizes.get("time", 0)
+            for v, what in (("v1", "x (normal) velocity v1"), ("v2", "y (tangential) velocity v2")):
+                var = f"{v}_mean_{name}"
+                s.values[var] = float(np.mean(_last(ds[v]))) if n else np.nan
+                s.attrs[var] = {"units": "m/s", "long_name": f"mean {what} of body {name} at the last output time"}
+            two_d = "y" in ds["v1"].dims
+            if "eps_p" in ds:
+                plastic = int(np.count_nonzero(_last(ds["eps_p"]) > 0)) if n else None
+            else:
+                plastic = 0  # no plastic correction in the plan: nothing ever yields
+            cells = int(np.prod([ds.sizes[d] for d in ds["v1"].dims if d != "time"]))
+            if two_d:
+                var = f"plastic_zone_area_{name}"
+                dx = float(np.mean(np.diff(ds["x"].values))) if ds.sizes["x"] > 1 else np.nan
+                dy = float(np.mean(np.diff(ds["y"].values))) if ds.sizes["y"] > 1 else np.nan
+                s.values[var] = plastic * dx * dy if plastic is not None else np.nan
+                s.attrs[var] = {"units": "m^2", "long_name": f"area of the cells of body {name} with eps_p > 0 "
+                                                             "at the last output time (per unit depth)"}
+            else:
+                var = f"plastic_zone_fraction_{name}"
+                s.values[var] = plastic / cells if plastic is not None else np.nan
+                s.attrs[var] = {"units": "1", "long_name": f"fraction of the thickness of layer {name} with "
+                                                           "eps_p > 0 at the last output time"}
+        hist = tree["history"].ds if "history" in tree.children else None
+        n_hist = hist.sizes.get("time", 0) if hist is not None else 0
+        if hist is not None:
+            fx = np.asarray(hist["contact_force_x"].values, dtype=float)
+            fy = np.asarray(hist["contact_force_y"].values, dtype=float)
+            mag = np.hypot(fx, fy)
+            s.values["peak_contact_force"] = float(np.nanmax(mag)) if n_hist and np.isfinite(mag).any() else np.nan
+            s.attrs["peak_contact_force"] = {"units": hist["contact_force_x"].attrs.get("units", ""),
+                                             "long_name": "peak magnitude of the total contact force on the bodies"}
+            fw = hist["friction_work"]
+            s.values["friction_work"] = float(fw.values[-1]) if n_hist else np.nan
+            s.attrs["friction_work"] = {"units": fw.attrs.get("units", ""),
+                                        "long_name": "friction work at the last output time"}
+    finally:
+        tree.close()
+    s.values["wall_time_s"] = float(st.get("wall_time_s", np.nan))
+    s.values["steps"] = float(st.get("steps", np.nan))
+    s.attrs["wall_time_s"] = {"units": "s", "long_name": "wall-clock time of the run"}
+    s.attrs["steps"] = {"units": "1", "long_name": "time steps taken"}
+    return s
+
+
+def differing_keys(summaries: Sequence[RunSummary]) -> list[str]:
+    """The dotted keys whose values are not the same in every run (sorted)."""
+    all_keys = sorted(set().union(*(s.keys for s in summaries))) if summaries else []
+    out = []
+    for k in all_keys:
+        texts = {canonical_toml(s.keys[k]) if k in s.keys else None for s in summaries}
+        if len(texts) > 1:
+            out.append(k)
+    return out
+
+
+def _coordinate(values: list[Any]) -> tuple[np.ndarray, list[Any]]:
+    """(sorted distinct coordinate values, each run's value in that coordinate's type)."""
+    numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
+    if numbers:
+        ints = all(isinstance(v, int) for v in values)
+        conv = [int(v) if ints else float(v) for v in values]
+        return np.array(sorted(set(conv)), dtype=np.int64 if ints else np.float64), conv
+    if all(isinstance(v, bool) for v in values):
+        return np.array(sorted(set(values)), dtype=bool), list(values)
+    conv = [UNSET if v is None else v if isinstance(v, str) else canonical_toml(v) for v in values]
+    return np.array(sorted(set(conv)), dtype=object), conv
+
+
+def collect(paths: Sequence[str | Path], by: Sequence[str] | None = None):
+    """One Dataset of the summaries of ``paths`` with the ``by`` keys as dimensions."""
+    import xarray as xr
+
+    summaries: list[RunSummary] = []
+    problems: list[str] = []
+    for p in paths:
+        try:
+            summaries.append(summarize(p))
+        except Exception as err:  # not a run file, unreadable
+            problems.append(f"{p}: cannot read the run ({type(err).__name__}: {err})")
+    if problems:
+        raise CollectError(problems)
+    if not summaries:
+        raise CollectError(["no run files given"])
+    keys = list(by) if by else differing_keys(summaries)
+    unknown = [k for k in keys if not any(k in s.keys for s in summaries)]
+    if unknown:
+        raise CollectError([f"--by {k}: no run has this scenario key" for k in unknown])
+
+    coords: dict[str, np.ndarray] = {}
+    index: list[tuple[int, ...]] = [() for _ in summaries]
+    for k in keys:
+        axis, conv = _coordinate([s.keys.get(k) for s in summaries])
+        coords[k] = axis
+        pos = {v: i for i, v in enumerate(axis.tolist())}
+        index = [idx + (pos[c],) for idx, c in zip(index, conv)]
+    seen: dict[tuple[int, ...], Path] = {}
+    for idx, s in zip(index, summaries):
+        if idx in seen:
+            problems.append(f"{seen[idx]} and {s.path} have the same values of "
+                            f"{', '.join(keys) if keys else 'every key'}; name another key with --by")
+        seen[idx] = s.path
+    if problems:
+        raise CollectError(problems)
+
+    shape = tuple(len(coords[k]) for k in keys)
+    names: list[str] = []
+    attrs: dict[str, dict[str, str]] = {}
+    for s in summaries:
+        for v in s.values:
+            if v not in names:
+                names.append(v)
+            attrs.setdefault(v, s.attrs.get(v, {}))
+    data = {v: np.full(shape, np.nan) for v in names}
+    status = np.full(shape, MISSING, dtype=object)
+    for idx, s in zip(index, summaries):
+        for v, x in s.values.items():
+            data[v][idx] = x
+        status[idx] = s.status
+    ds = xr.Dataset({v: (keys, data[v], attrs[v]) for v in names}, coords={k: (k, coords[k]) for k in keys})
+    ds["status"] = (keys, status, {"long_name": f"how the run ended ({MISSING}: no such run)"})
+    ds["run"] = (keys, _paths_array(shape, index, summaries),
+                 {"long_name": "run file (empty: no such run)"})
+    ds.attrs["title"] = "simcontact sweep summary"
+    ds.attrs["swept_keys"] = ", ".join(keys)
+    return ds
+
+
+def _paths_array(shape, index, summaries) -> np.ndarray:
+    out = np.full(shape, "", dtype=object)
+    for idx, s in zip(index, summaries):
+        out[idx] = str(s.path)
+    return out
+
+
+def run_files(args: Sequence[str | Path]) -> list[Path]:
+    """The files named, and the ``*.h5`` files in each directory named (sorted)."""
+    out: list[Path] = []
+    for a in args:
+        p = Path(a)
+        out += sorted(p.glob("*.h5")) if p.is_dir() else [p]
+    return out
+
+
+def default_output(paths: Sequence[Path]) -> Path:
+    """``<common directory of the runs>/collected.nc``."""
+    parents = [str(Path(p).absolute().parent) for p in paths]
+    return Path(os.path.commonpath(parents)) / "collected.nc"
