@@ -230,3 +230,4 @@ def solver_study_cmd(eps: Annotated[str, typer.Option(help="contact tolerances e
 def main() -> None:  # pragma: no cover
     app()
 from . import cli_sweep  # noqa: E402,F401  (registers sweep, collect)
+from . import cli_tools  # noqa: E402,F401  (registers info, xdmf, repair, schema, new)

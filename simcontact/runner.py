@@ -125,4 +125,6 @@ def run_scenario(scenario: Scenario, out: Path | None = None, overwrite: bool = 
         wall = time.perf_counter() - start
         outputs = writer.n_written
         writer.close(status, message, steps=sim.step, wall_time_s=wall, end_time_reached=sim.t)
+        from .tools.xdmf import write_sidecar_or_warn  # ParaView sidecar; a failure only warns
+        write_sidecar_or_warn(path)
     return RunResult(path, status, message, sim.step, wall, outputs)

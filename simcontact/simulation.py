@@ -10,6 +10,7 @@ One step from ``t`` to ``t + dt``::
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,6 +45,15 @@ class HistoryRow:
     max_iterations: int
     unconverged_solves: int
     contact_iterations: int
+
+
+def _timed(timings: dict[str, float] | None, key: str, call, *args) -> None:
+    if timings is None:
+        call(*args)
+        return
+    start = time.perf_counter()
+    call(*args)
+    timings[key] = timings.get(key, 0.0) + time.perf_counter() - start
 
 
 def _side_of(target: str) -> tuple[str, str]:
@@ -131,20 +141,21 @@ class Simulation:
                 raise ValueError(f"no builder for stage {e.stage!r}")
 
     # ------------------------------------------------------------------ stepping
-    def advance(self, dt: float) -> None:
-        """One time step of length ``dt`` (s)."""
+    def advance(self, dt: float, timings: dict[str, float] | None = None) -> None:
+        """One time step of length ``dt`` (s). With ``timings``, add each stage's wall time (s)
+        under its stage name (``elastic_update`` for the sweeps) — for benchmarks."""
         t = self.t
         elapsed = 0.0
         for axis, fraction in self.sequence:
             h = fraction * dt
             for stage in self.boundary[axis]:
-                stage.apply(t + elapsed if axis == "x" else t, h)
+                _timed(timings, stage.stage, stage.apply, t + elapsed if axis == "x" else t, h)
             for sweep in self.sweeps:
-                sweep.sweep(axis, h)
+                _timed(timings, "elastic_update", sweep.sweep, axis, h)
             if axis == "x":
                 elapsed += h
         for stage in self.post:
-            stage.apply(t, dt)
+            _timed(timings, stage.stage, stage.apply, t, dt)
         self.step += 1
         self.t = t + dt
 

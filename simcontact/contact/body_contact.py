@@ -174,6 +174,19 @@ def body_contact_pass(solve, xm, ym, v0m, t0m, nm1, nm2, z1m, z2m, area_m,
         h = -d / dt
         tx = -ny
         ty = nx
+        if w_bar[0] * g[0] + w_bar[1] * g[1] + w_bar[2] * g[2] + w_bar[3] * g[3] >= h:
+            # both free-surface velocities keep the gap open: no traction (exact, as for a die)
+            pressure[k] = 0.0
+            shear[k] = 0.0
+            gap[k] = d
+            slip[k] = (w_bar[0] - w_bar[2]) * tx + (w_bar[1] - w_bar[3]) * ty
+            state[k] = OPEN
+            iterations[k] = 0
+            n_hat_out[0, k] = nx
+            n_hat_out[1, k] = ny
+            for i in range(4):
+                dual[i, k] = 0.0
+            continue
         T[0, 0] = tx / SQRT2
         T[1, 0] = ty / SQRT2
         T[2, 0] = -tx / SQRT2

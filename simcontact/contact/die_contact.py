@@ -14,7 +14,6 @@ motion ``sum t.V_die``, the friction dissipation ``-sum t_tau.(w - V_die)_tau`` 
 force on the body ``sum t`` (Pa, times the face area by the caller).
 """
 
-import numpy as np
 from numba import njit
 
 from .problem import solve_frictionless, solve_with_friction
@@ -114,6 +113,21 @@ def die_contact_coulomb(v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, f, eps, t
         g[0] = -nx
         g[1] = -ny
         h = -gap[k] / dt - (v_die[0, k] * nx + v_die[1, k] * ny)
+        if w_bar[0] * g[0] + w_bar[1] * g[1] >= h:
+            # the free-surface velocity keeps the gap open: w = w_bar, no traction (exact: then
+            # c = f |b.(w - w_bar)| = 0 and w_bar minimises psi over K)
+            w[0, k] = w_bar[0]
+            w[1, k] = w_bar[1]
+            t[0, k] = 0.0
+            t[1, k] = 0.0
+            pressure[k] = 0.0
+            shear[k] = 0.0
+            slip[k] = -(w_bar[0] - v_die[0, k]) * ny + (w_bar[1] - v_die[1, k]) * nx
+            state[k] = OPEN
+            iterations[k] = 0
+            dual[0, k] = 0.0
+            dual[1, k] = 0.0
+            continue
         T[0, 0] = -ny
         T[1, 0] = nx
         b[0] = A[0, 0] * nx + A[0, 1] * ny

@@ -73,7 +73,12 @@ def test_random_scenario_fails_clearly_or_runs_physically(tmp_path, data):
     tree = open_run(res.path)
     assert_finite(tree)
     f = s.contacts["c"].friction
-    assert_contact_laws(tree, {"c": f}, gap_tol=1e-2 * dx)
+    # The constraint (1.3) is linearised along n_hat at t - dt: exact on a flat die, off by the
+    # curvature over one step on a circle, and near a polygon's vertex (where n_hat jumps from
+    # one flank to the other) off by a few % of a cell (measured 1.5 % for a 53-degree vertex
+    # in a soft block at v/c1 = 2 %); the gap term pulls it back in the next step.
+    corner = s.dies["d"].kind == "polygon"
+    assert_contact_laws(tree, {"c": f}, gap_tol=(5e-2 if corner else 1e-2) * dx)
     assert_energy_bound(tree, rel_tol=1e-9)
     tree.close()
     assert math.isfinite(res.wall_time_s)

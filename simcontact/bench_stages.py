@@ -1,0 +1,70 @@
+"""Time per step of a scenario split by stage (interior, boundaries, contact, plasticity, output).
+
+``python -m simcontact.bench_stages configs/machining.toml`` — used by ``make bench``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+from .output.layout import build_layout, frame
+from .output.writer import RunWriter
+from .plan import build_plan
+from .scenario import load_scenario
+from .simulation import Simulation
+
+
+def stage_split(path: str, steps: int = 200, overrides: list[str] | None = None) -> dict[str, float]:
+    """Seconds per step for each stage of ``path``'s plan, and for writing one output frame
+    (``output``, per frame) — the machining scenario's default writes one frame every ~330 steps."""
+    s = load_scenario(path, overrides or [])
+    sim = Simulation(s, build_plan(s))
+    for _ in range(3):  # compile
+        sim.advance(sim.dt_max)
+    timings: dict[str, float] = {}
+    start = time.perf_counter()
+    for _ in range(steps):
+        sim.advance(sim.dt_max, timings)
+    total = time.perf_counter() - start
+    out = {k: v / steps for k, v in timings.items()}
+    out["step_total"] = total / steps
+    with tempfile.TemporaryDirectory() as tmp:
+        w = RunWriter(Path(tmp) / "bench.h5", build_layout(sim), {"status": "running"})
+        w.write(0.0, frame(sim))
+        n, t0 = 5, time.perf_counter()
+        for k in range(n):
+            w.write(1.0 + k, frame(sim))
+        out["output_per_frame"] = (time.perf_counter() - t0) / n
+        w.close("completed")
+    if s.output.interval:
+        out["output_per_step"] = out["output_per_frame"] * sim.dt_max / s.output.interval
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("scenario", nargs="?", default="configs/machining.toml")
+    p.add_argument("--steps", type=int, default=200)
+    args = p.parse_args(argv)
+    r = stage_split(args.scenario, args.steps)
+    step = r["step_total"] + r.get("output_per_step", 0.0)
+    table = Table(title=f"{args.scenario}: time per step by stage")
+    for col in ("stage", "ms/step", "share of a step"):
+        table.add_column(col, justify="right")
+    for k, v in sorted(r.items(), key=lambda kv: -kv[1]):
+        if k in ("step_total", "output_per_frame"):
+            continue
+        table.add_row(k, f"{v * 1e3:.3f}", f"{100 * v / step:.1f} %")
+    table.add_row("whole step (incl. output)", f"{step * 1e3:.3f}", "100 %")
+    table.add_row("one output frame", f"{r['output_per_frame'] * 1e3:.2f}", "")
+    Console().print(table)
+
+
+if __name__ == "__main__":
+    main()
