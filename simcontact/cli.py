@@ -52,7 +52,7 @@ def run(scenario: Path, set_: SetOption = None,
     from .runner import run_scenario
 
     s = _load(scenario, set_)
-    progress = None
+    progress = None  # replaced by the progress bar's callback unless --quiet
     bar = None
     if not quiet:
         bar = Progress(TextColumn("[bold]{task.description}"), BarColumn(),

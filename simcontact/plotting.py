@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .output.writer import open_run  # noqa: E402
-from .scenario.models import CircleDie, HalfPlaneDie, PolygonDie, Scenario  # noqa: E402
+from .scenario.models import CircleDie, PolygonDie, Scenario  # noqa: E402
 
 DERIVED = ("mises", "plastic_zone")
 

@@ -35,6 +35,7 @@ class NonFiniteState(RuntimeError):
 
 @dataclass
 class HistoryRow:
+    step: int
     kinetic_energy: float
     strain_energy: float
     plastic_work: float
@@ -187,7 +188,7 @@ class Simulation:
         # the total contact force on the bodies comes from the dies: two-body forces cancel
         fx = sum(c.force[0] for c in self.contacts.values() if isinstance(c, DieContact))
         fy = sum(c.force[1] for c in self.contacts.values() if isinstance(c, DieContact))
-        return HistoryRow(ke, se, self._work("plastic_work"), self._work("friction_work"),
+        return HistoryRow(self.step, ke, se, self._work("plastic_work"), self._work("friction_work"),
                           self._work("external_work"), fx, fy,
                           max((c.max_iterations for c in self.contacts.values()), default=0),
                           sum(c.unconverged for c in self.contacts.values()),

@@ -26,7 +26,7 @@ class NoExactSolution(ValueError):
 def layer_error(s: Scenario, tree) -> dict[str, float]:
     if len(s.bodies) != 1 or len(s.contacts) != 1:
         raise NoExactSolution("exact_solution = 'layer' needs one layer and one die contact")
-    (bname, body), (cname, c) = next(iter(s.bodies.items())), next(iter(s.contacts.items()))
+    (bname, body), c = next(iter(s.bodies.items())), next(iter(s.contacts.values()))
     if not isinstance(body, Layer) or c.die is None:
         raise NoExactSolution("exact_solution = 'layer' needs a layer against a plane die")
     m = s.materials[body.material]

@@ -22,7 +22,7 @@ import tomllib
 from ..scenario import load_scenario, validate
 from ..scenario.loading import apply_overrides
 from ..scenario.models import Layer, Scenario
-from .errors import EXACT, NoExactSolution, reference_error
+from .errors import EXACT, reference_error
 
 
 @dataclass

@@ -35,6 +35,7 @@ def history_meta(dimension: int) -> tuple[tuple[str, str, str, str], ...]:
     force = "N/m^2" if dimension == 1 else "N/m"
     per = "per unit area" if dimension == 1 else "per unit depth"
     return (
+        ("step", "1", "time steps taken (also on a killed run, whose root attribute steps stays 0)", "i8"),
         ("kinetic_energy", energy, f"kinetic energy of all bodies, {per}", "f8"),
         ("strain_energy", energy, f"elastic strain energy of all bodies, {per}", "f8"),
         ("plastic_work", energy, "plastic dissipation since t = 0", "f8"),

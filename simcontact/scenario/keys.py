@@ -9,7 +9,6 @@ import types
 import typing
 
 from pydantic import BaseModel
-from pydantic_core import PydanticUndefined
 
 from .models import Scenario
 

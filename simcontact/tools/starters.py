@@ -1,8 +1,8 @@
 """``simcontact new KIND [--out FILE]``: a commented starter scenario to edit.
 
 KIND is ``layer`` (the paper's 1D layer striking a wall), ``machining`` (the paper's 2D
-elastic–plastic strip worked by a rigid cylindrical tool, coarser than configs/machining.toml) or ``two-body`` (contact between two deformable
-bodies: that format does not exist yet, so it is refused). Each starter begins with the
+elastic–plastic strip worked by a rigid cylindrical tool, coarser than configs/machining.toml) or
+``two-body`` (a striker block hitting a plate: contact between two deformable bodies). Each starter begins with the
 ``#:schema`` directive that points editors (taplo / Even Better TOML) at the scenario schema,
 and passes ``simcontact validate`` as written.
 """
@@ -127,7 +127,63 @@ interval = 2.0e-6                # s: 30 output times
 # compression = "deflate"        # plastic strain and flags compress well
 '''
 
-KINDS = {"layer": LAYER, "machining": MACHINING, "two-body": None}
+TWO_BODY = '''\
+# Two deformable bodies in contact (the paper's inequality (1.6)): a steel striker block hits an
+# aluminium plate obliquely, with friction and plasticity. A contact names a side of one body
+# and the facing side of the other (`other_body`, `other_side`); the grids need not match.
+# Every key: `simcontact keys`; check: `simcontact validate FILE`; stages: `simcontact plan FILE`.
+end_time = 10.0e-6               # s
+
+[materials.steel]
+density = 7850.0                 # kg/m^3
+youngs_modulus = 210.0e9         # Pa
+poissons_ratio = 0.3
+
+[materials.aluminium]
+density = 2700.0
+youngs_modulus = 68.9e9
+poissons_ratio = 0.33
+yield_stress = 276.0e6           # Pa: the plate can yield (plastic correction stage)
+
+[bodies.striker]
+kind = "block"
+material = "steel"
+width = 0.010                    # m
+height = 0.010                   # m
+cells = [25, 25]
+origin = [0.015, 0.010]          # m: resting on the plate's top face at t = 0
+initial_velocity = [10.0, -40.0] # m/s: along and into the plate
+
+[bodies.plate]
+kind = "block"
+material = "aluminium"
+width = 0.040
+height = 0.010
+cells = [80, 20]                 # coarser than the striker: non-matching grids are fine
+# [bodies.plate.sides.bottom]
+# kind = "velocity"              # e.g. a supported plate
+# velocity = [0.0, 0.0]
+
+[contacts.impact]
+body = "striker"                 # either body may come first: both are treated alike
+side = "bottom"
+other_body = "plate"
+other_side = "top"               # must face `side`
+friction = 0.3                   # Coulomb f; 0 = frictionless
+
+[solver]
+cfl = 0.9                        # dt c1_max / min(dx, dy) over both bodies, at most 1
+# order = 2                      # second order (limited wave-propagation corrections)
+# contact_tolerance = 1e-8       # m/s: eps of the contact iteration
+
+[output]
+interval = 1.0e-6                # s
+# path = "runs/my_striker.h5"    # default runs/<name>.h5
+# The output holds /bodies/striker, /bodies/plate, /contacts/impact (on the striker's points)
+# and /history with impact_force_x, impact_force_y (the force on the striker).
+'''
+
+KINDS = {"layer": LAYER, "machining": MACHINING, "two-body": TWO_BODY}
 
 
 class NotAvailable(ValueError):

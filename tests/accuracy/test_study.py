@@ -2,7 +2,6 @@
 
 import csv
 
-import pytest
 from typer.testing import CliRunner
 
 from simcontact.accuracy.solver_study import solver_study

@@ -23,7 +23,7 @@ def said(result) -> str:
     return " ".join(result.output.split())
 
 
-@pytest.mark.parametrize("kind", ["layer", "machining"])
+@pytest.mark.parametrize("kind", ["layer", "machining", "two-body"])
 def test_starter_is_written_and_validates(tmp_path, kind):
     out = tmp_path / "sub" / f"my_{kind}.toml"
     r = runner.invoke(app, ["new", kind, "--out", str(out)])
@@ -55,12 +55,13 @@ def test_printed_starter_and_what_it_plans():
     assert r.output.startswith("#:schema ")
 
 
-def test_two_body_is_not_available_yet():
+def test_two_body_starter_and_unknown_kind():
     r = runner.invoke(app, ["new", "two-body"])
-    assert r.exit_code == 2
-    assert "not available yet" in said(r) and "Traceback" not in r.output
+    assert r.exit_code == 0
+    data = tomllib.loads(r.output)
+    assert data["contacts"]["impact"]["other_body"] == "plate"
     r = runner.invoke(app, ["new", "anvil"])
-    assert r.exit_code == 2
+    assert r.exit_code == 2 and "Traceback" not in r.output
 
 
 def test_starters_run(tmp_path):
