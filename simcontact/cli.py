@@ -72,7 +72,8 @@ def run(scenario: Path, set_: SetOption = None,
     except OutputPathError as err:
         if bar:
             bar.stop()
-        console.print(f"[bold red]error[/]: {err}", highlight=False)
+        hint = " (--overwrite replaces it)" if "exists" in str(err) else ""
+        console.print(f"[bold red]error[/]: {err}{hint}", highlight=False)
         raise typer.Exit(2) from None
     finally:
         if bar:
