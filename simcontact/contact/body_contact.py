@@ -16,28 +16,13 @@ averages the tractions, so neither body is privileged.
 """
 
 import numpy as np
-from numba import njit
+from numba import literally, njit
 
 from .problem import solve_frictionless, solve_with_friction
 
+
 OPEN, STICK, SLIP = 0, 1, 2
 SQRT2 = np.sqrt(2.0)
-
-
-@njit(cache=True)
-def frictionless_pair(A, A_inv, alpha, w_bar, g, h, T, r, w_ref, f, b, eps, tau, max_outer,
-                      max_inner, diagonal, w, lam, work):
-    """The frictionless solve with the Coulomb solve's signature: ``P_K`` only, no Uzawa."""
-    solve_frictionless(A_inv, w_bar, g, h, w)
-    return 0, 0, True
-
-
-@njit(cache=True)
-def coulomb_pair(A, A_inv, alpha, w_bar, g, h, T, r, w_ref, f, b, eps, tau, max_outer,
-                 max_inner, diagonal, w, lam, work):
-    """The paper's successive approximation + Uzawa (see :mod:`simcontact.contact.problem`)."""
-    return solve_with_friction(A, A_inv, alpha, w_bar, g, h, T, r, w_ref, f, b, eps, tau,
-                               max_outer, max_inner, diagonal, w, lam, work)
 
 
 @njit(cache=True, inline="always")
@@ -85,7 +70,7 @@ def _closest_on_polyline(px, py, xs, ys, axis, start):
 
 
 @njit(cache=True)
-def body_contact_pass(solve, xm, ym, v0m, t0m, nm1, nm2, z1m, z2m, area_m,
+def body_contact_pass(frictional, xm, ym, v0m, t0m, nm1, nm2, z1m, z2m, area_m,
                       xs, ys, v0s, t0s, ns1, ns2, z1s, z2s, area_s, axis, half_spacing,
                       dt, f, eps, tau, max_outer, max_inner, diagonal,
                       t_master, t_slave, pressure, shear, gap, slip, state, iterations, n_hat_out,
@@ -97,7 +82,10 @@ def body_contact_pass(solve, xm, ym, v0m, t0m, nm1, nm2, z1m, z2m, area_m,
     last face centre along ``axis``) have no partner: open, ``gap`` NaN.
 
     ``scratch`` (16, 4) float64, ``work`` (8, 4), ``dual`` (4, n_m) warm-start duals.
+    ``frictional`` is a compile-time constant (numba ``literally``): ``False`` compiles the
+    projection ``P_K`` only, no Uzawa code.
     """
+    frictional = literally(frictional)
     A = scratch[0:4, :]
     A_inv = scratch[4:8, :]
     w_bar = scratch[8, :]
@@ -197,8 +185,12 @@ def body_contact_pass(solve, xm, ym, v0m, t0m, nm1, nm2, z1m, z2m, area_m,
         b[3] = -0.5 * (A[3, 2] * nx + A[3, 3] * ny)
         for i in range(4):
             lam[i] = dual[i, k]
-        outer, inner, ok = solve(A, A_inv, alpha, w_bar, g, h, T, SQRT2, w_ref, f, b, eps, tau,
-                                 max_outer, max_inner, diagonal, w, lam, work)
+        if frictional:
+            outer, inner, ok = solve_with_friction(A, A_inv, alpha, w_bar, g, h, T, SQRT2, w_ref, f, b, eps,
+                                                   tau, max_outer, max_inner, diagonal, w, lam, work)
+        else:
+            solve_frictionless(A_inv, w_bar, g, h, w)
+            inner, ok = 0, True
         for i in range(4):
             dual[i, k] = lam[i]
         d0 = w[0] - w_bar[0]

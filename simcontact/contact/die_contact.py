@@ -3,18 +3,19 @@
 For each boundary point: ``A = Z(n)`` of the face normal ``n``, ``w_bar`` the free-surface
 velocity, constraint ``(w - V_die).n_hat <= gap / dt`` (i.e. ``g = -n_hat``,
 ``h = -gap/dt - V_die.n_hat``), ``B = {l : l.n_hat = 0, |l| <= 1}``, ``w_ref = V_die``,
-``b = A n_hat`` (physics.md §3). The frictionless kernel is only the projection ``P_K``; the
-Coulomb kernel runs the paper's successive approximation + Uzawa iteration.
+``b = A n_hat`` (physics.md §3). ``frictional`` is a compile-time constant (numba
+``literally``): ``False`` compiles the projection ``P_K`` only, ``True`` the paper's
+successive approximation + Uzawa — a frictionless scene's kernel has no Uzawa code in it.
 
 Outputs per point: ``w`` (m/s), ``t = A (w - w_bar)`` (Pa), pressure ``-t.n_hat`` (Pa),
 shear ``t.tau`` (Pa) and slip velocity ``(w - V_die).tau`` (m/s) with ``tau = (-n_hat_y,
-n_hat_x)``, state (0 open, 1 stick, 2 slip) and Uzawa iterations. Both kernels return
+n_hat_x)``, state (0 open, 1 stick, 2 slip) and Uzawa iterations. Returns
 ``(die_power, friction_power, fx, fy, max_iterations, unconverged)``: the power of the die's
 motion ``sum t.V_die``, the friction dissipation ``-sum t_tau.(w - V_die)_tau`` (W/m^2), the
 force on the body ``sum t`` (Pa, times the face area by the caller).
 """
 
-from numba import njit
+from numba import literally, njit
 
 from .problem import solve_frictionless, solve_with_friction
 
@@ -35,58 +36,15 @@ def _impedance(n1, n2, z1, z2, A, A_inv):
 
 
 @njit(cache=True)
-def die_contact_frictionless(v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt,
-                             w, t, pressure, shear, slip, state, iterations, scratch):
-    """Frictionless die contact of every point of one side (see module docstring).
-
-    ``scratch`` is (8, 2) float64.
-    """
-    A = scratch[0:2, :]
-    A_inv = scratch[2:4, :]
-    w_bar = scratch[4, :]
-    g = scratch[5, :]
-    wk = scratch[6, :]
-    _impedance(n1, n2, z1, z2, A, A_inv)
-    die_power = 0.0
-    fx = 0.0
-    fy = 0.0
-    for k in range(v0.shape[1]):
-        tn0 = t0[0, k] * n1 + t0[1, k] * n2
-        w_bar[0] = v0[0, k] - tn0 * n1 / z1 - (t0[0, k] - tn0 * n1) / z2
-        w_bar[1] = v0[1, k] - tn0 * n2 / z1 - (t0[1, k] - tn0 * n2) / z2
-        nx = n_hat[0, k]
-        ny = n_hat[1, k]
-        g[0] = -nx
-        g[1] = -ny
-        h = -gap[k] / dt - (v_die[0, k] * nx + v_die[1, k] * ny)
-        solve_frictionless(A_inv, w_bar, g, h, wk)
-        w[0, k] = wk[0]
-        w[1, k] = wk[1]
-        d0 = wk[0] - w_bar[0]
-        d1 = wk[1] - w_bar[1]
-        t[0, k] = A[0, 0] * d0 + A[0, 1] * d1
-        t[1, k] = A[1, 0] * d0 + A[1, 1] * d1
-        p = -(t[0, k] * nx + t[1, k] * ny)
-        pressure[k] = p
-        shear[k] = -t[0, k] * ny + t[1, k] * nx
-        slip[k] = -(wk[0] - v_die[0, k]) * ny + (wk[1] - v_die[1, k]) * nx
-        state[k] = SLIP if p > 0.0 else OPEN
-        iterations[k] = 0
-        die_power += t[0, k] * v_die[0, k] + t[1, k] * v_die[1, k]
-        fx += t[0, k]
-        fy += t[1, k]
-    return die_power, 0.0, fx, fy, 0, 0
-
-
-@njit(cache=True)
-def die_contact_coulomb(v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, f, eps, tau,
-                        max_outer, max_inner, diagonal, w, t, pressure, shear, slip, state,
-                        iterations, dual, scratch, work):
-    """Die contact with Coulomb friction ``f`` of every point of one side.
+def die_contact_side(frictional, v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, f, eps, tau,
+                     max_outer, max_inner, diagonal, w, t, pressure, shear, slip, state,
+                     iterations, dual, scratch, work):
+    """Die contact of every point of one side (see the module docstring).
 
     ``dual`` (2, n_points) keeps each point's Uzawa dual vector between steps (warm start);
     ``scratch`` is (12, 2) float64, ``work`` the solver's scratch (8, 2).
     """
+    frictional = literally(frictional)
     A = scratch[0:2, :]
     A_inv = scratch[2:4, :]
     w_bar = scratch[4, :]
@@ -136,8 +94,12 @@ def die_contact_coulomb(v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, f, eps, t
         w_ref[1] = v_die[1, k]
         lam[0] = dual[0, k]
         lam[1] = dual[1, k]
-        outer, inner, ok = solve_with_friction(A, A_inv, alpha, w_bar, g, h, T, 1.0, w_ref, f, b,
-                                               eps, tau, max_outer, max_inner, diagonal, wk, lam, work)
+        if frictional:
+            outer, inner, ok = solve_with_friction(A, A_inv, alpha, w_bar, g, h, T, 1.0, w_ref, f, b,
+                                                   eps, tau, max_outer, max_inner, diagonal, wk, lam, work)
+        else:
+            solve_frictionless(A_inv, w_bar, g, h, wk)
+            inner, ok = 0, True
         dual[0, k] = lam[0]
         dual[1, k] = lam[1]
         w[0, k] = wk[0]

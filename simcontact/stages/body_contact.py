@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..bodies import GridBody
-from ..contact.body_contact import body_contact_pass, coulomb_pair, frictionless_pair
+from ..contact.body_contact import body_contact_pass
 from ..kernels.boundary import face_state, traction_field_side
 from ..scenario.models import Solver
 from .base import Stage
@@ -65,7 +65,7 @@ class BodyContact(Stage):
         self.b = _Side(body_b, side_b)
         self.phase = "x" if side_a in ("left", "right") else "y"
         self.friction = friction
-        self.solve = frictionless_pair if friction is None else coulomb_pair
+        self.frictional = friction is not None  # a compile-time constant of the kernel
         self.f = 0.0 if friction is None else friction
         self.eps = solver.contact_tolerance
         self.tau = 0.0 if solver.uzawa_tau == "auto" else float(solver.uzawa_tau)
@@ -86,7 +86,7 @@ class BodyContact(Stage):
     def _pass(self, master: _Side, slave: _Side, t_master, t_slave, dt):
         ms, ss = master.side, slave.side
         return body_contact_pass(
-            self.solve, master.x, master.y, ms.face_state_velocity, ms.face_state_traction,
+            self.frictional, master.x, master.y, ms.face_state_velocity, ms.face_state_traction,
             ms.normal[0], ms.normal[1], master.z1, master.z2, ms.face_area,
             slave.x, slave.y, ss.face_state_velocity, ss.face_state_traction, ss.normal[0], ss.normal[1],
             slave.z1, slave.z2, ss.face_area, master.axis, slave.half_spacing,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..bodies import GridBody
-from ..contact.die_contact import die_contact_coulomb, die_contact_frictionless
+from ..contact.die_contact import die_contact_side
 from ..geometry.rigid_die import RigidDie
 from ..kernels.boundary import face_state
 from ..scenario.models import Solver
@@ -51,17 +51,17 @@ class DieContact(Stage):
         self.unconverged = 0  # solves that missed the tolerance, whole run
         self.total_iterations = 0  # Uzawa iterations, whole run
         self.work = {"friction_work": 0.0, "external_work": 0.0}
-        if friction is None:
-            self._scratch = np.zeros((8, 2))
-        else:
-            self._scratch = np.zeros((12, 2))
-            self._work = np.zeros((8, 2))
-            self._dual = np.zeros((2, n))
-            self.eps = solver.contact_tolerance
-            self.tau = 0.0 if solver.uzawa_tau == "auto" else float(solver.uzawa_tau)
-            self.max_outer = solver.max_outer_iterations
-            self.max_inner = solver.max_inner_iterations
-            self.diagonal = solver.diagonal_sequence
+        # a compile-time constant of the kernel: with friction None no Uzawa code is compiled in
+        self.frictional = friction is not None
+        self.f = 0.0 if friction is None else friction
+        self._scratch = np.zeros((12, 2))
+        self._work = np.zeros((8, 2))
+        self._dual = np.zeros((2, n))
+        self.eps = solver.contact_tolerance
+        self.tau = 0.0 if solver.uzawa_tau == "auto" else float(solver.uzawa_tau)
+        self.max_outer = solver.max_outer_iterations
+        self.max_inner = solver.max_inner_iterations
+        self.diagonal = solver.diagonal_sequence
 
     def apply(self, t: float, dt: float) -> None:
         s = self.side
@@ -69,18 +69,13 @@ class DieContact(Stage):
         np.add(s.x, self.u_face[0], out=self._x)
         np.add(s.y, self.u_face[1], out=self._y)
         self.die.gaps(self._x, self._y, t, self.gap, self.n_hat, self.v_die)
-        common = (s.face_state_velocity, s.face_state_traction, s.normal[0], s.normal[1],
-                  self.z1, self.z2, self.gap, self.n_hat, self.v_die, dt)
-        if self.friction is None:
-            res = die_contact_frictionless(*common, s.velocity, s.traction, self.pressure, self.shear,
-                                           self.slip, self.state, self.iterations, self._scratch)
-        else:
-            res = die_contact_coulomb(*common, self.friction, self.eps, self.tau, self.max_outer,
-                                      self.max_inner, self.diagonal, s.velocity, s.traction,
-                                      self.pressure, self.shear, self.slip, self.state,
-                                      self.iterations, self._dual, self._scratch, self._work)
+        res = die_contact_side(self.frictional, s.face_state_velocity, s.face_state_traction, s.normal[0], s.normal[1],
+                               self.z1, self.z2, self.gap, self.n_hat, self.v_die, dt, self.f, self.eps, self.tau,
+                               self.max_outer, self.max_inner, self.diagonal, s.velocity, s.traction,
+                               self.pressure, self.shear, self.slip, self.state, self.iterations, self._dual,
+                               self._scratch, self._work)
         die_power, friction_power, fx, fy, max_it, unconverged = res
-        self.u_face += dt * s.velocity
+        self.u_face += dt * s.velocity  # small (one side): the temporary is negligible
         area = s.face_area
         self.work["external_work"] += die_power * area * dt
         self.work["friction_work"] += friction_power * area * dt
