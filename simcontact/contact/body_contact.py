@@ -16,7 +16,7 @@ averages the tractions, so neither body is privileged.
 """
 
 import numpy as np
-from numba import literally, njit
+from numba import njit
 
 from .problem import solve_frictionless, solve_with_friction
 
@@ -69,23 +69,29 @@ def _closest_on_polyline(px, py, xs, ys, axis, start):
     return bj, bs
 
 
-@njit(cache=True)
-def body_contact_pass(frictional, xm, ym, v0m, t0m, nm1, nm2, z1m, z2m, area_m,
-                      xs, ys, v0s, t0s, ns1, ns2, z1s, z2s, area_s, axis, half_spacing,
-                      dt, f, eps, tau, max_outer, max_inner, diagonal,
-                      t_master, t_slave, pressure, shear, gap, slip, state, iterations, n_hat_out,
-                      dual, scratch, work):
+@njit(cache=True, inline="always")
+def _body_contact_pass(frictional, xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, slave, axis,
+                       half_spacing, dt, f, eps, tau, max_outer, max_inner, diagonal,
+                       t_master, t_slave, out, state, iterations, n_hat_out, dual, scratch, work):
     """One pass, master side ``m`` against slave side ``s``; adds tractions (Pa) to
     ``t_master`` (2, n_m) and ``t_slave`` (2, n_s). Returns ``(friction_power, fx, fy,
     max_iterations, unconverged)``: friction dissipation (W per unit depth/area) and the force on
     the master body. Master points beyond the slave's ends (more than ``half_spacing`` past the
     last face centre along ``axis``) have no partner: open, ``gap`` NaN.
 
+    ``master`` and ``slave`` are the sides' constants ``(n1, n2, Z1, Z2, face area)``; ``out``
+    (4, n_m) receives pressure (Pa), shear (Pa), gap (m) and slip velocity (m/s) per master
+    point (numba's inliner takes at most ~30 arguments, hence the packing).
     ``scratch`` (16, 4) float64, ``work`` (8, 4), ``dual`` (4, n_m) warm-start duals.
-    ``frictional`` is a compile-time constant (numba ``literally``): ``False`` compiles the
-    projection ``P_K`` only, no Uzawa code.
+    ``frictional`` is a constant of the two kernels below: without friction the branch is
+    pruned and only the projection ``P_K`` is compiled.
     """
-    frictional = literally(frictional)
+    nm1, nm2, z1m, z2m, area_m = master[0], master[1], master[2], master[3], master[4]
+    ns1, ns2, z1s, z2s, area_s = slave[0], slave[1], slave[2], slave[3], slave[4]
+    pressure = out[0]
+    shear = out[1]
+    gap = out[2]
+    slip = out[3]
     A = scratch[0:4, :]
     A_inv = scratch[4:8, :]
     w_bar = scratch[8, :]
@@ -228,3 +234,23 @@ def body_contact_pass(frictional, xm, ym, v0m, t0m, nm1, nm2, z1m, z2m, area_m,
         fx += tm0 * area_m
         fy += tm1 * area_m
     return friction_power, fx, fy, max_it, unconverged
+
+
+@njit(cache=True)
+def body_contact_pass_frictionless(xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, slave, axis, half_spacing,
+                                   dt, f, eps, tau, max_outer, max_inner, diagonal, t_master, t_slave,
+                                   out, state, iterations, n_hat_out, dual, scratch, work):
+    """One frictionless pass (see :func:`_body_contact_pass`): the projection ``P_K`` only."""
+    return _body_contact_pass(False, xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, slave, axis,
+                              half_spacing, dt, f, eps, tau, max_outer, max_inner, diagonal, t_master,
+                              t_slave, out, state, iterations, n_hat_out, dual, scratch, work)
+
+
+@njit(cache=True)
+def body_contact_pass_coulomb(xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, slave, axis, half_spacing,
+                              dt, f, eps, tau, max_outer, max_inner, diagonal, t_master, t_slave,
+                              out, state, iterations, n_hat_out, dual, scratch, work):
+    """One pass with Coulomb friction ``f`` (see :func:`_body_contact_pass`)."""
+    return _body_contact_pass(True, xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, slave, axis,
+                              half_spacing, dt, f, eps, tau, max_outer, max_inner, diagonal, t_master,
+                              t_slave, out, state, iterations, n_hat_out, dual, scratch, work)

@@ -3,9 +3,10 @@
 For each boundary point: ``A = Z(n)`` of the face normal ``n``, ``w_bar`` the free-surface
 velocity, constraint ``(w - V_die).n_hat <= gap / dt`` (i.e. ``g = -n_hat``,
 ``h = -gap/dt - V_die.n_hat``), ``B = {l : l.n_hat = 0, |l| <= 1}``, ``w_ref = V_die``,
-``b = A n_hat`` (physics.md §3). ``frictional`` is a compile-time constant (numba
-``literally``): ``False`` compiles the projection ``P_K`` only, ``True`` the paper's
-successive approximation + Uzawa — a frictionless scene's kernel has no Uzawa code in it.
+``b = A n_hat`` (physics.md §3). Two kernels share one inlined body with a constant
+``frictional``: :func:`die_contact_frictionless` compiles the projection ``P_K`` only (the
+constant branch is pruned, so a frictionless scene's kernel holds no Uzawa code) and
+:func:`die_contact_coulomb` the paper's successive approximation + Uzawa.
 
 Outputs per point: ``w`` (m/s), ``t = A (w - w_bar)`` (Pa), pressure ``-t.n_hat`` (Pa),
 shear ``t.tau`` (Pa) and slip velocity ``(w - V_die).tau`` (m/s) with ``tau = (-n_hat_y,
@@ -15,7 +16,7 @@ motion ``sum t.V_die``, the friction dissipation ``-sum t_tau.(w - V_die)_tau`` 
 force on the body ``sum t`` (Pa, times the face area by the caller).
 """
 
-from numba import literally, njit
+from numba import njit
 
 from .problem import solve_frictionless, solve_with_friction
 
@@ -35,8 +36,8 @@ def _impedance(n1, n2, z1, z2, A, A_inv):
     A_inv[1, 0] = A_inv[0, 1]
 
 
-@njit(cache=True)
-def die_contact_side(frictional, v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, f, eps, tau,
+@njit(cache=True, inline="always")
+def _die_contact_side(frictional, v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, f, eps, tau,
                      max_outer, max_inner, diagonal, w, t, pressure, shear, slip, state,
                      iterations, dual, scratch, work):
     """Die contact of every point of one side (see the module docstring).
@@ -44,7 +45,6 @@ def die_contact_side(frictional, v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, 
     ``dual`` (2, n_points) keeps each point's Uzawa dual vector between steps (warm start);
     ``scratch`` is (12, 2) float64, ``work`` the solver's scratch (8, 2).
     """
-    frictional = literally(frictional)
     A = scratch[0:2, :]
     A_inv = scratch[2:4, :]
     w_bar = scratch[4, :]
@@ -129,3 +129,23 @@ def die_contact_side(frictional, v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, 
         fx += t[0, k]
         fy += t[1, k]
     return die_power, friction_power, fx, fy, max_it, unconverged
+
+
+@njit(cache=True)
+def die_contact_frictionless(v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, f, eps, tau,
+                             max_outer, max_inner, diagonal, w, t, pressure, shear, slip, state,
+                             iterations, dual, scratch, work):
+    """Frictionless die contact of one side: ``w = P_K^A(w_bar)`` per point."""
+    return _die_contact_side(False, v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, f, eps, tau,
+                             max_outer, max_inner, diagonal, w, t, pressure, shear, slip, state,
+                             iterations, dual, scratch, work)
+
+
+@njit(cache=True)
+def die_contact_coulomb(v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, f, eps, tau,
+                        max_outer, max_inner, diagonal, w, t, pressure, shear, slip, state,
+                        iterations, dual, scratch, work):
+    """Die contact of one side with Coulomb friction ``f``."""
+    return _die_contact_side(True, v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt, f, eps, tau,
+                             max_outer, max_inner, diagonal, w, t, pressure, shear, slip, state,
+                             iterations, dual, scratch, work)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..bodies import GridBody
-from ..contact.body_contact import body_contact_pass
+from ..contact.body_contact import body_contact_pass_coulomb, body_contact_pass_frictionless
 from ..kernels.boundary import face_state, traction_field_side
 from ..scenario.models import Solver
 from .base import Stage
@@ -33,10 +33,8 @@ class _Side:
         self.t_own = np.zeros((2, n))  # traction from the pass where this side is master
         self.t_other = np.zeros((2, n))  # traction from the pass where it is slave
         self.traction = np.zeros((2, n))
-        self.pressure = np.zeros(n)
-        self.shear = np.zeros(n)
-        self.gap = np.zeros(n)
-        self.slip = np.zeros(n)
+        self.out = np.zeros((4, n))  # pressure, shear, gap, slip velocity (the kernel's rows)
+        self.pressure, self.shear, self.gap, self.slip = self.out
         self.state = np.zeros(n, dtype=np.int8)
         self.iterations = np.zeros(n, dtype=np.int32)
         self.n_hat = np.zeros((2, n))
@@ -45,6 +43,7 @@ class _Side:
         self.half_spacing = 0.5 * (body.dx if self.axis == 0 else body.dy)
         m = body.material
         self.z1, self.z2 = m.z1, m.z2
+        self.constants = np.array([*self.side.normal, m.z1, m.z2, self.side.face_area])
 
     def prepare(self) -> None:
         s = self.side
@@ -65,7 +64,8 @@ class BodyContact(Stage):
         self.b = _Side(body_b, side_b)
         self.phase = "x" if side_a in ("left", "right") else "y"
         self.friction = friction
-        self.frictional = friction is not None  # a compile-time constant of the kernel
+        # without friction the kernel holds the projection P_K only: no Uzawa code at all
+        self._kernel = body_contact_pass_frictionless if friction is None else body_contact_pass_coulomb
         self.f = 0.0 if friction is None else friction
         self.eps = solver.contact_tolerance
         self.tau = 0.0 if solver.uzawa_tau == "auto" else float(solver.uzawa_tau)
@@ -85,14 +85,12 @@ class BodyContact(Stage):
 
     def _pass(self, master: _Side, slave: _Side, t_master, t_slave, dt):
         ms, ss = master.side, slave.side
-        return body_contact_pass(
-            self.frictional, master.x, master.y, ms.face_state_velocity, ms.face_state_traction,
-            ms.normal[0], ms.normal[1], master.z1, master.z2, ms.face_area,
-            slave.x, slave.y, ss.face_state_velocity, ss.face_state_traction, ss.normal[0], ss.normal[1],
-            slave.z1, slave.z2, ss.face_area, master.axis, slave.half_spacing,
-            dt, self.f, self.eps, self.tau, self.max_outer, self.max_inner, self.diagonal,
-            t_master, t_slave, master.pressure, master.shear, master.gap, master.slip, master.state,
-            master.iterations, master.n_hat, master.dual, self._scratch, self._work)
+        return self._kernel(
+            master.x, master.y, ms.face_state_velocity, ms.face_state_traction, master.constants,
+            slave.x, slave.y, ss.face_state_velocity, ss.face_state_traction, slave.constants,
+            master.axis, slave.half_spacing, dt, self.f, self.eps, self.tau, self.max_outer, self.max_inner,
+            self.diagonal, t_master, t_slave, master.out, master.state, master.iterations, master.n_hat,
+            master.dual, self._scratch, self._work)
 
     def apply(self, t: float, dt: float) -> None:
         a, b = self.a, self.b

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..bodies import GridBody
-from ..contact.die_contact import die_contact_side
+from ..contact.die_contact import die_contact_coulomb, die_contact_frictionless
 from ..geometry.rigid_die import RigidDie
 from ..kernels.boundary import face_state
 from ..scenario.models import Solver
@@ -51,8 +51,8 @@ class DieContact(Stage):
         self.unconverged = 0  # solves that missed the tolerance, whole run
         self.total_iterations = 0  # Uzawa iterations, whole run
         self.work = {"friction_work": 0.0, "external_work": 0.0}
-        # a compile-time constant of the kernel: with friction None no Uzawa code is compiled in
-        self.frictional = friction is not None
+        # without friction the kernel holds the projection P_K only: no Uzawa code at all
+        self._kernel = die_contact_frictionless if friction is None else die_contact_coulomb
         self.f = 0.0 if friction is None else friction
         self._scratch = np.zeros((12, 2))
         self._work = np.zeros((8, 2))
@@ -69,7 +69,7 @@ class DieContact(Stage):
         np.add(s.x, self.u_face[0], out=self._x)
         np.add(s.y, self.u_face[1], out=self._y)
         self.die.gaps(self._x, self._y, t, self.gap, self.n_hat, self.v_die)
-        res = die_contact_side(self.frictional, s.face_state_velocity, s.face_state_traction, s.normal[0], s.normal[1],
+        res = self._kernel(s.face_state_velocity, s.face_state_traction, s.normal[0], s.normal[1],
                                self.z1, self.z2, self.gap, self.n_hat, self.v_die, dt, self.f, self.eps, self.tau,
                                self.max_outer, self.max_inner, self.diagonal, s.velocity, s.traction,
                                self.pressure, self.shear, self.slip, self.state, self.iterations, self._dual,
