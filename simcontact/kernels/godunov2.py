@@ -19,6 +19,7 @@ import numpy as np
 from numba import njit
 
 from ..state import S11, S12, S22, S33, V1, V2
+from .limiters import limit
 
 # wave index in the strength arrays
 PL, PR, SL, SR = 0, 1, 2, 3
@@ -28,13 +29,13 @@ PL, PR, SL, SR = 0, 1, 2, 3
 def _phi(limiter, a_up, a):
     if a == 0.0:
         return 0.0
-    return limiter(a_up / a)
+    return limit(limiter, a_up / a)
 
 
 @njit(cache=True)
 def sweep_x2(q, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, limiter, alpha):
-    """Second-order x sweep, in place. ``alpha`` is (4, nx + 1) scratch; ``limiter`` a function
-    of :mod:`simcontact.kernels.limiters`. Other arguments as :func:`godunov.sweep_x`."""
+    """Second-order x sweep, in place. ``alpha`` is (4, nx + 1) scratch; ``limiter`` a code
+    of :data:`simcontact.kernels.limiters.LIMITER_CODES`. Other arguments as :func:`godunov.sweep_x`."""
     ny, nx = q.shape[1], q.shape[2]
     m = lam + 2.0 * mu
     z1 = np.sqrt(rho * m)

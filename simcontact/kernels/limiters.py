@@ -29,3 +29,19 @@ def van_leer(theta):
 
 
 LIMITERS = {"minmod": minmod, "mc": mc, "superbee": superbee, "van_leer": van_leer}
+
+# The sweeps take the limiter as a code, not as a function: numba cannot cache a kernel that
+# receives another compiled function as an argument (it recompiled in every process).
+LIMITER_CODES = {"minmod": 0, "mc": 1, "superbee": 2, "van_leer": 3}
+
+
+@njit(cache=True, inline="always")
+def limit(code, theta):
+    """``phi(theta)`` of the limiter with ``LIMITER_CODES`` code ``code``."""
+    if code == 1:
+        return mc(theta)
+    if code == 0:
+        return minmod(theta)
+    if code == 2:
+        return superbee(theta)
+    return van_leer(theta)

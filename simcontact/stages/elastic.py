@@ -8,7 +8,7 @@ from ..bodies import GridBody
 from ..kernels.diagnostics import integrate_displacement
 from ..kernels.godunov import sweep_x, sweep_y
 from ..kernels.godunov2 import sweep_x2, sweep_y2
-from ..kernels.limiters import LIMITERS
+from ..kernels.limiters import LIMITER_CODES
 from .base import Stage
 
 
@@ -29,7 +29,7 @@ class ElasticUpdate(Stage):
             self._face_prev = np.zeros((4, body.nx))
             self._face_next = np.zeros((4, body.nx))
         else:
-            self.limiter = LIMITERS[limiter]
+            self.limiter = LIMITER_CODES[limiter]
             self._alpha_x = np.zeros((4, body.nx + 1))
             self._alpha_y = np.zeros((4, body.ny + 1, body.nx))
             self._corr_y = np.zeros((4, body.nx))
