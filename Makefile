@@ -25,6 +25,7 @@ test-fast: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python -m simcontact.bench
+	$(BIN)/python -m simcontact.bench_stages configs/machining.toml
 
 clean:
 	rm -rf $(VENV) build *.egg-info
@@ -36,3 +37,11 @@ figures: $(STAMP)
 	$(BIN)/simcontact run configs/machining.toml --set contacts.tool.friction=0.18 --out runs/machining_f0.18.h5 --overwrite --quiet
 	$(BIN)/simcontact plot runs/machining_f0.h5 runs/machining_f0.18.h5 --field plastic_zone --times 1e-5,3e-5,6e-5 --out configs/figures/machining_plastic_zone.png
 	$(BIN)/simcontact plot runs/machining_f0.h5 runs/machining_f0.18.h5 --field eps_p --times 1e-5,3e-5,6e-5 --out configs/figures/machining_eps_p.png
+	$(BIN)/simcontact accuracy configs/layer_stick.toml --set solver.cfl=0.9 --set end_time=6e-6 --set bodies.layer.cells=100 \
+		--refine 1,2,4,8,16 --order 1,2 --tol 1e-2,1e-10 --out-dir runs/accuracy/layer_stick
+	cp runs/accuracy/layer_stick/accuracy.png configs/figures/accuracy_layer.png
+	cp runs/accuracy/layer_stick/accuracy.csv configs/figures/accuracy_layer.csv
+	$(BIN)/simcontact accuracy configs/plane_wave.toml --refine 1,2,4,8,16 --order 1,2 --out-dir runs/accuracy/plane_wave
+	cp runs/accuracy/plane_wave/accuracy.png configs/figures/accuracy_plane_wave.png
+	cp runs/accuracy/plane_wave/accuracy.csv configs/figures/accuracy_plane_wave.csv
+	$(BIN)/simcontact solver-study --out configs/figures/solver_study.csv
