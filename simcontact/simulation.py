@@ -87,7 +87,6 @@ class Simulation:
             self.sequence = (("x", 0.5), ("y", 1.0), ("x", 0.5))
         c1_max = max(b.material.c1 for b in self.bodies.values())
         self.dt_max = scenario.solver.cfl * min(b.min_spacing for b in self.bodies.values()) / c1_max
-        self.initial_energy = sum(self._energies(b) for b in self.bodies.values())
 
     # ------------------------------------------------------------------ building
     def _build(self) -> None:
@@ -171,10 +170,6 @@ class Simulation:
                                      f"body {name}, {where}")
 
     # ------------------------------------------------------------------ diagnostics
-    def _energies(self, b: GridBody) -> float:
-        ke, se = energies(b.flat, b.material.density, b.material.lam, b.material.mu, b.cell_volume)
-        return ke + se
-
     def _work(self, key: str) -> float:
         stages = [*self.boundary["x"], *self.boundary["y"], *self.post]
         return sum(st.work.get(key, 0.0) for st in stages)
