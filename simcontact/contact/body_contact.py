@@ -18,23 +18,12 @@ averages the tractions, so neither body is privileged.
 import numpy as np
 from numba import njit
 
-from .problem import solve_frictionless, solve_with_friction
+from ..kernels.boundary import free_surface_point, impedance_matrix
+from .problem import STATE_OPEN as OPEN
+from .problem import classify_state, solve_frictionless, solve_with_friction
 
 
-OPEN, STICK, SLIP = 0, 1, 2
 SQRT2 = np.sqrt(2.0)
-
-
-@njit(cache=True, inline="always")
-def _impedance_block(A, A_inv, o, n1, n2, z1, z2):
-    A[o, o] = z1 * n1 * n1 + z2 * n2 * n2
-    A[o + 1, o + 1] = z1 * n2 * n2 + z2 * n1 * n1
-    A[o, o + 1] = (z1 - z2) * n1 * n2
-    A[o + 1, o] = A[o, o + 1]
-    A_inv[o, o] = n1 * n1 / z1 + n2 * n2 / z2
-    A_inv[o + 1, o + 1] = n2 * n2 / z1 + n1 * n1 / z2
-    A_inv[o, o + 1] = (1.0 / z1 - 1.0 / z2) * n1 * n2
-    A_inv[o + 1, o] = A_inv[o, o + 1]
 
 
 @njit(cache=True)
@@ -106,8 +95,8 @@ def _body_contact_pass(frictional, xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, s
         for k in range(4):
             A[i, k] = 0.0
             A_inv[i, k] = 0.0
-    _impedance_block(A, A_inv, 0, nm1, nm2, z1m, z2m)
-    _impedance_block(A, A_inv, 2, ns1, ns2, z1s, z2s)
+    impedance_matrix(nm1, nm2, z1m, z2m, A[0:2, 0:2], A_inv[0:2, 0:2])
+    impedance_matrix(ns1, ns2, z1s, z2s, A[2:4, 2:4], A_inv[2:4, 2:4])
     alpha = min(z2m, z2s)
     ns = xs.shape[0]
     lo = (xs[0] if axis == 0 else ys[0]) - half_spacing
@@ -151,16 +140,12 @@ def _body_contact_pass(frictional, xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, s
         py = (1.0 - s) * ys[j] + s * ys[j1]
         d = (px - xm[k]) * nx + (py - ym[k]) * ny
         # free-surface velocities of the master point and of the slave point
-        tn = t0m[0, k] * nm1 + t0m[1, k] * nm2
-        w_bar[0] = v0m[0, k] - tn * nm1 / z1m - (t0m[0, k] - tn * nm1) / z2m
-        w_bar[1] = v0m[1, k] - tn * nm2 / z1m - (t0m[1, k] - tn * nm2) / z2m
+        w_bar[0], w_bar[1] = free_surface_point(v0m[0, k], v0m[1, k], t0m[0, k], t0m[1, k], nm1, nm2, z1m, z2m)
         vs0 = (1.0 - s) * v0s[0, j] + s * v0s[0, j1]
         vs1 = (1.0 - s) * v0s[1, j] + s * v0s[1, j1]
         ts0 = (1.0 - s) * t0s[0, j] + s * t0s[0, j1]
         ts1 = (1.0 - s) * t0s[1, j] + s * t0s[1, j1]
-        tn = ts0 * ns1 + ts1 * ns2
-        w_bar[2] = vs0 - tn * ns1 / z1s - (ts0 - tn * ns1) / z2s
-        w_bar[3] = vs1 - tn * ns2 / z1s - (ts1 - tn * ns2) / z2s
+        w_bar[2], w_bar[3] = free_surface_point(vs0, vs1, ts0, ts1, ns1, ns2, z1s, z2s)
         g[0] = -nx
         g[1] = -ny
         g[2] = nx
@@ -220,12 +205,7 @@ def _body_contact_pass(frictional, xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, s
         slip[k] = sv
         n_hat_out[0, k] = nx
         n_hat_out[1, k] = ny
-        if p <= 0.0:
-            state[k] = OPEN
-        elif abs(sv) <= eps:
-            state[k] = STICK
-        else:
-            state[k] = SLIP
+        state[k] = classify_state(p, abs(sv), eps)
         iterations[k] = inner
         max_it = max(max_it, inner)
         if not ok:

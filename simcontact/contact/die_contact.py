@@ -18,22 +18,9 @@ force on the body ``sum t`` (Pa, times the face area by the caller).
 
 from numba import njit
 
-from .problem import solve_frictionless, solve_with_friction
-
-OPEN, STICK, SLIP = 0, 1, 2
-
-
-@njit(cache=True, inline="always")
-def _impedance(n1, n2, z1, z2, A, A_inv):
-    """``A = Z1 nn + Z2 (I - nn)`` and its inverse for the unit normal ``(n1, n2)``."""
-    A[0, 0] = z1 * n1 * n1 + z2 * n2 * n2
-    A[1, 1] = z1 * n2 * n2 + z2 * n1 * n1
-    A[0, 1] = (z1 - z2) * n1 * n2
-    A[1, 0] = A[0, 1]
-    A_inv[0, 0] = n1 * n1 / z1 + n2 * n2 / z2
-    A_inv[1, 1] = n2 * n2 / z1 + n1 * n1 / z2
-    A_inv[0, 1] = (1.0 / z1 - 1.0 / z2) * n1 * n2
-    A_inv[1, 0] = A_inv[0, 1]
+from ..kernels.boundary import free_surface_point, impedance_matrix
+from .problem import STATE_OPEN as OPEN
+from .problem import classify_state, solve_frictionless, solve_with_friction
 
 
 @njit(cache=True, inline="always")
@@ -54,7 +41,7 @@ def _die_contact_side(frictional, v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt,
     T = scratch[8:10, 0:1]
     w_ref = scratch[10, :]
     lam = scratch[11, :]
-    _impedance(n1, n2, z1, z2, A, A_inv)
+    impedance_matrix(n1, n2, z1, z2, A, A_inv)
     alpha = min(z1, z2)
     die_power = 0.0
     friction_power = 0.0
@@ -63,9 +50,7 @@ def _die_contact_side(frictional, v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt,
     max_it = 0
     unconverged = 0
     for k in range(v0.shape[1]):
-        tn0 = t0[0, k] * n1 + t0[1, k] * n2
-        w_bar[0] = v0[0, k] - tn0 * n1 / z1 - (t0[0, k] - tn0 * n1) / z2
-        w_bar[1] = v0[1, k] - tn0 * n2 / z1 - (t0[1, k] - tn0 * n2) / z2
+        w_bar[0], w_bar[1] = free_surface_point(v0[0, k], v0[1, k], t0[0, k], t0[1, k], n1, n2, z1, z2)
         nx = n_hat[0, k]
         ny = n_hat[1, k]
         g[0] = -nx
@@ -114,12 +99,7 @@ def _die_contact_side(frictional, v0, t0, n1, n2, z1, z2, gap, n_hat, v_die, dt,
         pressure[k] = p
         shear[k] = s_t
         slip[k] = s_v
-        if p <= 0.0:
-            state[k] = OPEN
-        elif abs(s_v) <= eps:
-            state[k] = STICK
-        else:
-            state[k] = SLIP
+        state[k] = classify_state(p, abs(s_v), eps)
         iterations[k] = inner
         max_it = max(max_it, inner)
         if not ok:

@@ -48,13 +48,32 @@ def face_state(q, side, v0, t0):
             t0[1, i] = sgn * q[S22, j, i]
 
 
+@njit(cache=True, inline="always")
+def free_surface_point(v0x, v0y, t0x, t0y, n1, n2, z1, z2):
+    """``v0 - Z^{-1} t0`` at one point: the velocity a traction-free face takes (m/s)."""
+    tn = t0x * n1 + t0y * n2
+    return v0x - tn * n1 / z1 - (t0x - tn * n1) / z2, v0y - tn * n2 / z1 - (t0y - tn * n2) / z2
+
+
+@njit(cache=True, inline="always")
+def impedance_matrix(n1, n2, z1, z2, A, A_inv):
+    """``A = Z1 nn + Z2 (I - nn)`` (Pa s/m) and its inverse, for the unit normal ``(n1, n2)``,
+    written into the 2 x 2 arrays (or views) ``A`` and ``A_inv``."""
+    A[0, 0] = z1 * n1 * n1 + z2 * n2 * n2
+    A[1, 1] = z1 * n2 * n2 + z2 * n1 * n1
+    A[0, 1] = (z1 - z2) * n1 * n2
+    A[1, 0] = A[0, 1]
+    A_inv[0, 0] = n1 * n1 / z1 + n2 * n2 / z2
+    A_inv[1, 1] = n2 * n2 / z1 + n1 * n1 / z2
+    A_inv[0, 1] = (1.0 / z1 - 1.0 / z2) * n1 * n2
+    A_inv[1, 0] = A_inv[0, 1]
+
+
 @njit(cache=True)
 def free_surface_velocity(v0, t0, n1, n2, z1, z2, w_bar):
     """``w_bar = v0 - Z^{-1} t0``: the velocity the face takes when it is traction-free (m/s)."""
     for k in range(v0.shape[1]):
-        tn = t0[0, k] * n1 + t0[1, k] * n2
-        w_bar[0, k] = v0[0, k] - tn * n1 / z1 - (t0[0, k] - tn * n1) / z2
-        w_bar[1, k] = v0[1, k] - tn * n2 / z1 - (t0[1, k] - tn * n2) / z2
+        w_bar[0, k], w_bar[1, k] = free_surface_point(v0[0, k], v0[1, k], t0[0, k], t0[1, k], n1, n2, z1, z2)
 
 
 @njit(cache=True)
