@@ -371,7 +371,7 @@ def solve_with_friction(A, A_inv, alpha, w_bar, g, h, T, r, w_ref, f, b, eps, ta
 
 
 @numba.njit(cache=True)
-def coulomb_residual(A, w_bar, g, h, n_hat, T, r, w_ref, f, w):
+def coulomb_residual(A, w_bar, g, h, n_hat, T, r, w_ref, f, w, velocity_floor=1e-12):
     """Dimensionless residual of the contact and Coulomb conditions for ``w``.
 
     With ``t = A(w - w_bar)`` (Pa), ``d = len(n_hat)`` and ``t+ = t[:d]`` (the
@@ -379,7 +379,7 @@ def coulomb_residual(A, w_bar, g, h, n_hat, T, r, w_ref, f, w):
     ``t_n = t+.n_hat``, ``t_tau = t+ - t_n n_hat``, and the slip
     ``s = (T T^T (w - w_ref))[:d]`` (die: tangential velocity relative to the
     die; two bodies: half the tangential jump ``v+ - v-``, same direction).
-    Scales: ``V = |w_bar| + |w_ref| + |h|/|g| + 1e-12`` m/s and
+    Scales: ``V = |w_bar| + |w_ref| + |h|/|g| + velocity_floor`` m/s and
     ``S = |A|_F V`` Pa. The result is the maximum of
 
     - ``max(0, h - w.g) / (|g| V)``            (penetration),
@@ -420,6 +420,9 @@ def coulomb_residual(A, w_bar, g, h, n_hat, T, r, w_ref, f, w):
         Friction coefficient.
     w : ndarray, shape (m,)
         The computed solution, m/s.
+    velocity_floor : float
+        Added to ``V``, m/s: the velocity below which differences are not judged (use the
+        floor of the scale the solve's tolerance was set from).
 
     Returns
     -------
@@ -442,7 +445,7 @@ def coulomb_residual(A, w_bar, g, h, n_hat, T, r, w_ref, f, w):
         for j in range(m):
             an += A[i, j] * A[i, j]
     gn = math.sqrt(gn)
-    V = math.sqrt(wn) + math.sqrt(wr) + abs(h) / gn + 1e-12
+    V = math.sqrt(wn) + math.sqrt(wr) + abs(h) / gn + velocity_floor
     S = math.sqrt(an) * V
 
     # Traction on the body (+) and its normal / tangential parts.

@@ -51,6 +51,7 @@ Z1 = 4.7e7  # steel-like P impedance, Pa.s/m
 Z2 = 2.5e7  # steel-like S impedance, Pa.s/m
 EPS_REL = 1e-10
 TOL_REL = 1e-8  # = 100 eps, see module docstring
+VELOCITY_FLOOR = 1e-3  # m/s, floor of a problem's velocity scale V
 RES_TOL = 1e-8  # coulomb_residual of a converged solve (dimensionless), see res_tol
 
 
@@ -118,7 +119,7 @@ class Problem:
         # Velocity scale, m/s; floor 1 mm/s so that eps = EPS_REL * V never
         # underflows (hypothesis likes velocities of 1e-286 m/s).
         self.V = (np.linalg.norm(self.w_bar) + np.linalg.norm(self.w_ref)
-                  + abs(self.h) / np.linalg.norm(self.g) + 1e-3)
+                  + abs(self.h) / np.linalg.norm(self.g) + VELOCITY_FLOOR)
 
     @property
     def f_bound(self):
@@ -142,8 +143,9 @@ class Problem:
         return w, lam, (outer, inner, conv), work[7, 0]
 
     def residual(self, w):
+        # judged on the velocity scale the solve's tolerance comes from (its 1 mm/s floor)
         return coulomb_residual(self.A, self.w_bar, self.g, self.h, self.n_hat,
-                                self.T, self.r, self.w_ref, self.f, w)
+                                self.T, self.r, self.w_ref, self.f, w, VELOCITY_FLOOR)
 
     def traction(self, w):
         return self.A @ (w - self.w_bar)
