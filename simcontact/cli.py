@@ -49,9 +49,15 @@ def run(scenario: Path, set_: SetOption = None,
         overwrite: Annotated[bool, typer.Option(help="replace an existing output file")] = False,
         quiet: Annotated[bool, typer.Option(help="no progress bar")] = False) -> None:
     """Run SCENARIO and write its HDF5 time history."""
+    from .kernels.threads import thread_count
     from .runner import run_scenario
 
     s = _load(scenario, set_)
+    try:
+        thread_count()  # a bad SIMCONTACT_THREADS is named before the run starts
+    except ValueError as err:
+        console.print(f"[bold red]error[/]: {err}", highlight=False)
+        raise typer.Exit(2) from None
     progress = None  # replaced by the progress bar's callback unless --quiet
     bar = None
     if not quiet:

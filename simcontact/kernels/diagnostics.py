@@ -27,19 +27,42 @@ def energies(q, rho, lam, mu, cell_volume):
     return 0.5 * rho * kinetic * cell_volume, strain / (4.0 * mu) * cell_volume
 
 
-@njit(cache=True)
-def integrate_displacement(q, u, dt):
-    """``u += dt v`` for every cell; ``u`` is (2, n_cells) in m."""
-    for k in range(q.shape[1]):
+@njit(cache=True, nogil=True)
+def displacement_range(q, u, dt, k0, k1):
+    """``u += dt v`` for cells ``k0 .. k1 - 1``; ``u`` is (2, n_cells) in m."""
+    if k0 < 0:  # tells LLVM that k >= 0: no negative-index wraparound, the loop vectorises
+        return
+    for m in range(k1 - k0):
+        k = k0 + m
         u[0, k] += dt * q[V1, k]
         u[1, k] += dt * q[V2, k]
 
 
-@njit(cache=True)
-def first_nonfinite(q):
-    """Index ``(component, cell)`` of the first non-finite value of ``q`` (NQ, n), or (-1, -1)."""
+@njit(cache=True, nogil=True, fastmath={"reassoc"})
+def _nonfinite_probe(q):
+    """NaN when some value of ``q`` is NaN or infinite (``x * 0`` is NaN exactly then), else 0:
+    a reassociating sum, so that the scan vectorises."""
+    acc = 0.0
+    for c in range(NQ):
+        for k in range(q.shape[1]):
+            acc += q[c, k] * 0.0
+    return acc
+
+
+@njit(cache=True, nogil=True)
+def _first_nonfinite_search(q):
     for k in range(q.shape[1]):
         for c in range(NQ):
             if not np.isfinite(q[c, k]):
                 return c, k
     return -1, -1
+
+
+def first_nonfinite(q):
+    """Index ``(component, cell)`` of the first non-finite value of ``q`` (NQ, n), or (-1, -1).
+
+    A vectorised probe of the whole state first; the cell-by-cell search only when it fails.
+    """
+    if _nonfinite_probe(q) == 0.0:
+        return -1, -1
+    return _first_nonfinite_search(q)

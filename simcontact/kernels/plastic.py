@@ -4,6 +4,12 @@ After the elastic update the stress is projected in the energy norm onto the yie
 ``sqrt(3/2) |dev s| <= Y``; for isotropic elasticity that scales the deviator and keeps the
 pressure (the paper's "procedure to correct the stresses"). Plane strain and the 1D layer both
 carry ``s11, s22, s33, s12`` (``s13 = s23 = 0``).
+
+The loop over cells is branch-free (every value computed, the new one stored where the cell
+yields, the old one stored back elsewhere) and allows reassociation, so that it vectorises
+(issue 8: the correction costs a fraction of the elastic step). Cells inside the yield surface
+keep their stresses bit for bit; the returned ones and the work sum differ from a strictly
+ordered evaluation by round-off.
 """
 
 import numpy as np
@@ -12,9 +18,9 @@ from numba import njit
 from ..state import S11, S12, S22, S33
 
 
-@njit(cache=True)
-def radial_return(q, mu, yield_stress, eps_p, yielding, cell_volume):
-    """Return stresses outside the yield surface to it, in place.
+@njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc"})
+def return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume):
+    """Return stresses outside the yield surface to it, in place, for cells ``k0 .. k1 - 1``.
 
     Parameters
     ----------
@@ -28,9 +34,13 @@ def radial_return(q, mu, yield_stress, eps_p, yielding, cell_volume):
     -------
     Plastic work of this correction, ``sum s : d eps_p * cell_volume`` (J, per unit depth/area).
     """
-    work = 0.0
     limit2 = (2.0 / 3.0) * yield_stress * yield_stress
-    for k in range(q.shape[1]):
+    limit = np.sqrt(limit2)
+    work = 0.0
+    if k0 < 0:  # tells LLVM that k >= 0: no negative-index wraparound, the loop vectorises
+        return work
+    for m in range(k1 - k0):
+        k = k0 + m
         s11 = q[S11, k]
         s22 = q[S22, k]
         s33 = q[S33, k]
@@ -40,15 +50,17 @@ def radial_return(q, mu, yield_stress, eps_p, yielding, cell_volume):
         d22 = s22 - p
         d33 = s33 - p
         norm2 = d11 * d11 + d22 * d22 + d33 * d33 + 2.0 * s12 * s12
-        if norm2 > limit2:
-            norm = np.sqrt(norm2)
-            scale = np.sqrt(limit2) / norm
-            q[S11, k] = p + scale * d11
-            q[S22, k] = p + scale * d22
-            q[S33, k] = p + scale * d33
-            q[S12, k] = scale * s12
-            # plastic strain increment (1 - scale) dev / (2 mu); equivalent strain sqrt(2/3)|.|
-            eps_p[k] += np.sqrt(2.0 / 3.0) * (1.0 - scale) * norm / (2.0 * mu)
-            work += scale * (1.0 - scale) * norm2 / (2.0 * mu) * cell_volume
-            yielding[k] = 1
+        outside = norm2 > limit2
+        # branch-free: all computed, the new value stored where the cell yields, else the old
+        norm = np.sqrt(norm2)
+        scale = limit / norm
+        q[S11, k] = p + scale * d11 if outside else s11
+        q[S22, k] = p + scale * d22 if outside else s22
+        q[S33, k] = p + scale * d33 if outside else s33
+        q[S12, k] = scale * s12 if outside else s12
+        # plastic strain increment (1 - scale) dev / (2 mu); equivalent strain sqrt(2/3)|.|
+        e = eps_p[k]
+        eps_p[k] = e + np.sqrt(2.0 / 3.0) * (1.0 - scale) * norm / (2.0 * mu) if outside else e
+        yielding[k] = yielding[k] | outside
+        work += scale * (1.0 - scale) * norm2 / (2.0 * mu) * cell_volume if outside else 0.0
     return work

@@ -5,15 +5,21 @@ from __future__ import annotations
 import numpy as np
 
 from ..bodies import GridBody
-from ..kernels.diagnostics import integrate_displacement
-from ..kernels.godunov import sweep_x, sweep_y
-from ..kernels.godunov2 import sweep_x2, sweep_y2
+from ..kernels import threads
+from ..kernels.diagnostics import displacement_range
+from ..kernels.godunov import x_rows, y_faces, y_rows, y_side_faces
+from ..kernels.godunov2 import x2_rows, y2_interface, y2_rows, y2_sides
 from ..kernels.limiters import LIMITER_CODES
 from .base import Stage
 
 
 class ElasticUpdate(Stage):
-    """Godunov update of one body: first order, or second order with a named limiter."""
+    """Godunov update of one body: first order, or second order with a named limiter.
+
+    Large bodies split their rows into one chunk per kernel thread (:mod:`..kernels.threads`);
+    the y sweep first computes the face rows between chunks from the state before the sweep.
+    All scratch is allocated here, none in the time loop.
+    """
 
     stage = "elastic_update"
     phase = "sweep"
@@ -25,33 +31,53 @@ class ElasticUpdate(Stage):
         m = body.material
         self.rho, self.lam, self.mu = m.density, m.lam, m.mu
         self.axes = ("x",) if body.dimension == 1 else ("x", "y")
+        ny, nx = body.ny, body.nx
+        self.limiter = LIMITER_CODES[limiter]
+        self.x_chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny))
+        # a y chunk needs two rows at least (the second-order ends read the rows on both sides)
+        self.y_chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny, min_rows=4))
+        cx, cy = len(self.x_chunks), len(self.y_chunks)
         if order == 1:
-            self._face_prev = np.zeros((4, body.nx))
-            self._face_next = np.zeros((4, body.nx))
+            self._x_faces = np.zeros((cx, 4, nx + 1))
+            self._y_ends = np.zeros((cy + 1, 4, nx))  # bottom side, between chunks, top side
+            self._y_march = np.zeros((cy, 2, 4, nx))
         else:
-            self.limiter = LIMITER_CODES[limiter]
-            self._alpha_x = np.zeros((4, body.nx + 1))
-            self._alpha_y = np.zeros((4, body.ny + 1, body.nx))
-            self._corr_y = np.zeros((4, body.nx))
+            self._x_alpha = np.zeros((cx, 8, nx + 1))
+            self._y_ends = np.zeros((cy + 1, 2, 4, nx))
+            self._y_ring = np.zeros((cy, 5, 4, nx))
 
     def sweep(self, axis: str, dt: float) -> None:
         b = self.body
+        rho, lam, mu = self.rho, self.lam, self.mu
         if axis == "x":
             left, right = b.sides["left"], b.sides["right"]
+            w_l, t_l, w_r, t_r = left.velocity, left.traction, right.velocity, right.traction
             if self.order == 1:
-                sweep_x(b.q, self.rho, self.lam, self.mu, b.dx, dt,
-                        left.velocity, left.traction, right.velocity, right.traction)
+                threads.run_chunks(x_rows, [(b.q, j0, j1, rho, lam, mu, b.dx, dt, w_l, t_l, w_r, t_r,
+                                             self._x_faces[c]) for c, (j0, j1) in enumerate(self.x_chunks)])
             else:
-                sweep_x2(b.q, self.rho, self.lam, self.mu, b.dx, dt, left.velocity, left.traction,
-                         right.velocity, right.traction, self.limiter, self._alpha_x)
+                threads.run_chunks(x2_rows, [(b.q, j0, j1, rho, lam, mu, b.dx, dt, w_l, t_l, w_r, t_r,
+                                              self.limiter, self._x_alpha[c])
+                                             for c, (j0, j1) in enumerate(self.x_chunks)])
+            return
+        bottom, top = b.sides["bottom"], b.sides["top"]
+        w_b, t_b, w_t, t_t = bottom.velocity, bottom.traction, top.velocity, top.traction
+        chunks, ends = self.y_chunks, self._y_ends
+        n = len(chunks)
+        if self.order == 1:
+            y_side_faces(w_b, t_b, w_t, t_t, ends[0], ends[n])
+            for c in range(1, n):
+                y_faces(b.q, chunks[c][0] - 1, rho, lam, mu, ends[c])
+            threads.run_chunks(y_rows, [(b.q, j0, j1, rho, lam, mu, b.dy, dt, ends[c], ends[c + 1],
+                                         self._y_march[c]) for c, (j0, j1) in enumerate(chunks)])
         else:
-            bottom, top = b.sides["bottom"], b.sides["top"]
-            if self.order == 1:
-                sweep_y(b.q, self.rho, self.lam, self.mu, b.dy, dt, bottom.velocity, bottom.traction,
-                        top.velocity, top.traction, self._face_prev, self._face_next)
-            else:
-                sweep_y2(b.q, self.rho, self.lam, self.mu, b.dy, dt, bottom.velocity, bottom.traction,
-                         top.velocity, top.traction, self.limiter, self._alpha_y, self._corr_y)
+            y2_sides(b.q, rho, lam, mu, w_b, t_b, w_t, t_t, ends[0], ends[n])
+            for c in range(1, n):
+                y2_interface(b.q, chunks[c][0], rho, lam, mu, b.dy, dt, w_b, t_b, w_t, t_t,
+                             self.limiter, ends[c], self._y_ring[0])
+            threads.run_chunks(y2_rows, [(b.q, j0, j1, rho, lam, mu, b.dy, dt, w_b, t_b, w_t, t_t,
+                                          self.limiter, ends[c], ends[c + 1], self._y_ring[c])
+                                         for c, (j0, j1) in enumerate(chunks)])
 
 
 class Displacement(Stage):
@@ -64,6 +90,8 @@ class Displacement(Stage):
         self.body = body
         self._q = body.flat
         self._u = body.u.reshape(2, -1)
+        n = self._q.shape[1]
+        self._chunks = threads.bounds(n, threads.chunk_count(n, n))
 
     def apply(self, t: float, dt: float) -> None:
-        integrate_displacement(self._q, self._u, dt)
+        threads.run_chunks(displacement_range, [(self._q, self._u, dt, k0, k1) for k0, k1 in self._chunks])

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from ..bodies import GridBody
-from ..kernels.plastic import radial_return
+from ..kernels import threads
+from ..kernels.plastic import return_range
 from .base import Stage
 
 
@@ -19,7 +20,11 @@ class PlasticCorrection(Stage):
         self._eps_p = body.eps_p.reshape(-1)
         self._yielding = body.yielding.reshape(-1)
         self.work = {"plastic_work": 0.0}
+        n = self._q.shape[1]
+        self._chunks = threads.bounds(n, threads.chunk_count(n, n))
 
     def apply(self, t: float, dt: float) -> None:
-        self.work["plastic_work"] += radial_return(self._q, self.mu, self.yield_stress, self._eps_p,
-                                                   self._yielding, self.body.cell_volume)
+        v = self.body.cell_volume
+        works = threads.run_chunks(return_range, [(self._q, k0, k1, self.mu, self.yield_stress, self._eps_p,
+                                                   self._yielding, v) for k0, k1 in self._chunks])
+        self.work["plastic_work"] += sum(works)

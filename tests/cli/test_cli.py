@@ -36,6 +36,15 @@ def test_existing_output_is_not_overwritten(tmp_path):
     assert runner.invoke(app, args + ["--overwrite"]).exit_code == 0
 
 
+def test_bad_thread_count_fails_before_running(tmp_path, monkeypatch):
+    monkeypatch.setenv("SIMCONTACT_THREADS", "many")
+    out = tmp_path / "a.h5"
+    r = runner.invoke(app, ["run", "configs/layer_slip.toml", "--out", str(out), "--quiet"])
+    assert r.exit_code == 2
+    assert "SIMCONTACT_THREADS" in r.output and "1 to 64" in r.output
+    assert not out.exists()
+
+
 def test_unwritable_output_fails_before_running(tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("")
