@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: run test test-fast bench env clean figures
+.PHONY: run test test-fast bench bench-peers env clean figures
 
 env: $(STAMP)
 
@@ -26,6 +26,21 @@ test-fast: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python -m simcontact.bench
 	$(BIN)/python -m simcontact.bench_stages configs/machining.toml
+	$(BIN)/python -m simcontact.bench_memory
+
+# PyClaw (clawpack 5.14, built from source: needs gfortran) in its own environment, against simcontact
+PEERS_VENV := .venv-peers
+PEERS_STAMP := $(PEERS_VENV)/.installed
+
+$(PEERS_STAMP):
+	command -v gfortran >/dev/null || (apt-get update && apt-get install -y gfortran)
+	test -d $(PEERS_VENV) || $(PYTHON) -m venv $(PEERS_VENV)
+	$(PEERS_VENV)/bin/pip install --quiet --upgrade pip
+	$(PEERS_VENV)/bin/pip install --quiet clawpack==5.14.0 numpy
+	touch $(PEERS_STAMP)
+
+bench-peers: $(STAMP) $(PEERS_STAMP)
+	$(BIN)/python -m simcontact.bench_peers --peers-python $(PEERS_VENV)/bin/python --markdown
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -3,7 +3,9 @@
 - 1D step throughput (cell-updates/s) of the layer scene, first and second order;
 - contact-solver throughput (solves/s, iterations);
 - 2D elastic and elastic–plastic step at 200^2 .. 1600^2 cells (million cell-updates/s);
-- the machining scenario's time per step split by stage (interior, plasticity, contact, output).
+- the exponent b of time per step ~ cells^b, and the elastic–plastic / elastic step ratio;
+- (``bench_stages``) the machining scenario's time per step split by stage;
+- (``bench_memory``) peak memory of an 800^2 run, start-up time of a second run.
 """
 
 from __future__ import annotations
@@ -68,7 +70,7 @@ def bench_block(seconds: float, sizes=(200, 400, 800, 1600)) -> list[dict]:
                 # a yield stress low enough that the wave (50 m/s, ~2.4 GPa) yields everywhere it is strong
                 s = validate(block_scene(n, order, 3e8 if plastic else None), "bench-block")
                 t, steps = _time_steps(Simulation(s, build_plan(s)), seconds)
-                rows.append({"order": order, "cells": f"{n}^2", "plastic": plastic, "s_per_step": t,
+                rows.append({"order": order, "cells": f"{n}^2", "n_cells": n * n, "plastic": plastic, "s_per_step": t,
                              "Mcell_updates_per_s": n * n / t / 1e6, "steps": steps})
     return rows
 
@@ -107,10 +109,23 @@ def main(argv: list[str] | None = None) -> None:
     table = Table(title="2D plane-strain step, periodic plane P wave")
     for col in ("order", "cells", "plastic", "ms/step", "M cell-updates/s"):
         table.add_column(col, justify="right")
-    for r in bench_block(args.seconds, sizes):
+    rows = bench_block(args.seconds, sizes)
+    for r in rows:
         table.add_row(str(r["order"]), r["cells"], "yes" if r["plastic"] else "no", f"{r['s_per_step'] * 1e3:.2f}",
                       f"{r['Mcell_updates_per_s']:.1f}")
     console.print(table)
+    for order in (1, 2):
+        elastic = [r for r in rows if r["order"] == order and not r["plastic"]]
+        plastic = [r for r in rows if r["order"] == order and r["plastic"]]
+        b = scaling_exponent([r["n_cells"] for r in elastic], [r["s_per_step"] for r in elastic])
+        ratio = ", ".join(f"{r['cells']} {p['s_per_step'] / r['s_per_step']:.2f}" for r, p in zip(elastic, plastic))
+        console.print(f"order {order}: time per step ~ cells^{b:.3f} ({elastic[0]['cells']} to {elastic[-1]['cells']}); "
+                      f"elastic-plastic / elastic step: {ratio}")
+
+
+def scaling_exponent(cells: list[int], seconds: list[float]) -> float:
+    """Least-squares slope of log(time per step) against log(cells)."""
+    return float(np.polyfit(np.log(cells), np.log(seconds), 1)[0])
 
 
 if __name__ == "__main__":

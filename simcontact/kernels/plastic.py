@@ -5,9 +5,11 @@ After the elastic update the stress is projected in the energy norm onto the yie
 pressure (the paper's "procedure to correct the stresses"). Plane strain and the 1D layer both
 carry ``s11, s22, s33, s12`` (``s13 = s23 = 0``).
 
-The loop over cells is branch-free (every value computed, the new one stored where the cell
-yields, the old one stored back elsewhere) and allows reassociation, so that it vectorises
-(issue 8: the correction costs a fraction of the elastic step). Cells inside the yield surface
+Cells go in blocks: a cheap read-only test of the whole block first (most of a body stays
+elastic in a contact problem), then, where some cell yields, a branch-free return of the block
+(every value computed, the new one stored where the cell yields, the old one stored back
+elsewhere). Both loops allow reassociation, so that they vectorise (issue 8: the correction
+costs a fraction of the elastic step). Cells inside the yield surface
 keep their stresses bit for bit; the returned ones and the work sum differ from a strictly
 ordered evaluation by round-off.
 """
@@ -17,8 +19,10 @@ from numba import njit
 
 from ..state import S11, S12, S22, S33
 
+BLOCK = 512  # cells tested together before a return
 
-@njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc"})
+
+@njit(cache=True, nogil=True)
 def return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume):
     """Return stresses outside the yield surface to it, in place, for cells ``k0 .. k1 - 1``.
 
@@ -35,6 +39,40 @@ def return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume):
     Plastic work of this correction, ``sum s : d eps_p * cell_volume`` (J, per unit depth/area).
     """
     limit2 = (2.0 / 3.0) * yield_stress * yield_stress
+    work = 0.0
+    # blocks of cells: a cheap read-only test first, the return only in blocks where some cell
+    # yields (most of a body stays elastic in a contact problem)
+    for b0 in range(k0, k1, BLOCK):
+        b1 = min(b0 + BLOCK, k1)
+        if _outside_count(q, b0, b1, limit2) > 0:
+            work += _return_block(q, b0, b1, mu, limit2, eps_p, yielding, cell_volume)
+    return work
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc"})
+def _outside_count(q, k0, k1, limit2):
+    """Cells ``k0 .. k1 - 1`` outside the yield surface."""
+    count = 0
+    if k0 < 0:  # tells LLVM that k >= 0: no negative-index wraparound, the loop vectorises
+        return count
+    for m in range(k1 - k0):
+        k = k0 + m
+        s11 = q[S11, k]
+        s22 = q[S22, k]
+        s33 = q[S33, k]
+        s12 = q[S12, k]
+        p = (s11 + s22 + s33) / 3.0
+        d11 = s11 - p
+        d22 = s22 - p
+        d33 = s33 - p
+        count += (d11 * d11 + d22 * d22 + d33 * d33 + 2.0 * s12 * s12) > limit2
+    return count
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc"})
+def _return_block(q, k0, k1, mu, limit2, eps_p, yielding, cell_volume):
+    """The return of cells ``k0 .. k1 - 1``, branch-free: every value computed, the new one
+    stored where the cell yields, the old one elsewhere."""
     limit = np.sqrt(limit2)
     work = 0.0
     if k0 < 0:  # tells LLVM that k >= 0: no negative-index wraparound, the loop vectorises
@@ -51,7 +89,6 @@ def return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume):
         d33 = s33 - p
         norm2 = d11 * d11 + d22 * d22 + d33 * d33 + 2.0 * s12 * s12
         outside = norm2 > limit2
-        # branch-free: all computed, the new value stored where the cell yields, else the old
         norm = np.sqrt(norm2)
         scale = limit / norm
         q[S11, k] = p + scale * d11 if outside else s11

@@ -1,0 +1,38 @@
+"""The benchmarks measure what they say: the peer problem is the exact plane wave, the fits fit."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from simcontact import bench_peers
+from simcontact.bench import scaling_exponent
+from simcontact.state import V1, V2
+
+
+def test_peer_problem_starts_on_the_exact_wave_and_comes_back_after_one_period():
+    n = 32
+    dt, steps, period = bench_peers._steps(n)
+    assert dt * steps == pytest.approx(period) and dt <= bench_peers.CFL / n / bench_peers._material().c1 * (1 + 1e-12)
+    q0, q1 = bench_peers._exact(n, 0.0), bench_peers._exact(n, period)
+    assert np.allclose(q0, q1, atol=1e-9 * np.abs(q0).max())  # periodic in time
+    assert np.abs(q0[V1]).max() == pytest.approx(bench_peers.AMPLITUDE / np.sqrt(2), rel=0.02)
+
+
+@pytest.mark.parametrize("order,bound", [(1, 0.6), (2, 0.1)])
+def test_simcontact_side_of_the_peer_benchmark_converges(order, bound):
+    coarse = bench_peers.run_simcontact(24, order)["error"]
+    fine = bench_peers.run_simcontact(48, order)["error"]
+    assert fine < bound
+    assert coarse / fine > (1.7 if order == 1 else 3.0)  # first / second order under refinement
+
+
+def test_l1_error_is_relative_and_zero_on_the_exact_state():
+    ex = bench_peers._exact(16, 0.0)
+    assert bench_peers.l1_velocity_error(ex[V1], ex[V2], ex) == 0.0
+    assert bench_peers.l1_velocity_error(2 * ex[V1], 2 * ex[V2], ex) == pytest.approx(1.0)
+
+
+def test_scaling_exponent_of_a_power_law():
+    cells = [200**2, 400**2, 800**2]
+    assert scaling_exponent(cells, [3e-9 * c**1.1 for c in cells]) == pytest.approx(1.1)
