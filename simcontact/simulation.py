@@ -95,10 +95,16 @@ class Simulation:
     # ------------------------------------------------------------------ building
     def _build(self) -> None:
         s = self.scenario
+        periodic: dict[str, list[str]] = {}  # body -> its periodic axes
+        for e in self.plan.entries:
+            if e.stage == "periodic":
+                bname, sides = _side_of(e.target)
+                periodic.setdefault(bname, []).append("x" if sides.startswith("left") else "y")
         for e in self.plan.entries:
             if e.stage == "elastic_update":
-                self.sweeps.append(ElasticUpdate(e.target, self.bodies[e.target.split(".")[1]],
-                                                 s.solver.order, s.solver.limiter))
+                bname = e.target.split(".")[1]
+                self.sweeps.append(ElasticUpdate(e.target, self.bodies[bname], s.solver.order,
+                                                 s.solver.limiter, tuple(periodic.get(bname, ()))))
             elif e.stage in ("free_surface", "symmetry", "prescribed_velocity", "prescribed_traction"):
                 bname, side = _side_of(e.target)
                 body = self.bodies[bname]

@@ -11,7 +11,9 @@ velocity and stress, with ``lam/(lam + 2 mu)`` of the stress jump in the two oth
 stresses) and S left/right (-/+ c2, (1, +/-Z2) on tangential velocity and shear).
 Boundary faces take their star state from the boundary stage exactly as the first-order sweep
 does; their waves enter the limiter of the neighbouring face but carry no correction
-(first order at the boundary face, so the boundary contract stays exact).
+(first order at the boundary face, so the boundary contract stays exact). The seam of a
+periodic direction is an interior face: limited and corrected like any other (a first-order
+seam face doubled the error of the periodic plane-wave benchmark).
 In 2D the simulation alternates the order of the sweeps (x, y then y, x): Strang splitting over
 each pair of steps, with every sweep at the full step (see :mod:`simcontact.simulation`).
 
@@ -41,13 +43,16 @@ def _phi(limiter, a_up, a):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def x2_rows(q, j0, j1, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, limiter, alpha):
+def x2_rows(q, j0, j1, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, limiter, periodic,
+            alpha):
     """Second-order x sweep of rows ``j0 .. j1 - 1``, in place.
 
     ``alpha`` is (8, nx + 1) float64 scratch: the four wave strengths and the four limited
     correction strengths of one row of faces; ``limiter`` a code of
-    :data:`simcontact.kernels.limiters.LIMITER_CODES`. Other arguments as
-    :func:`.godunov.x_rows`.
+    :data:`simcontact.kernels.limiters.LIMITER_CODES`. ``periodic`` true when the left and
+    right sides are glued together: the seam face is then an interior face of the scheme (its
+    waves from the cells on both sides, limited with the faces beyond, corrected), and the side
+    velocities and tractions are not read. Other arguments as :func:`.godunov.x_rows`.
     """
     nx = q.shape[2]
     m = lam + 2.0 * mu
@@ -61,14 +66,24 @@ def x2_rows(q, j0, j1, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, l
     ratio = lam / m
     for j in range(j0, j1):
         # ---- wave strengths at faces 0..nx (face f is left of cell f)
-        dv = q[V1, j, 0] - w_left[0, j]
-        ds = q[S11, j, 0] + t_left[0, j]
-        alpha[PL, 0] = 0.0
-        alpha[PR, 0] = 0.5 * (dv - ds / z1)
-        dv = q[V2, j, 0] - w_left[1, j]
-        ds = q[S12, j, 0] + t_left[1, j]
-        alpha[SL, 0] = 0.0
-        alpha[SR, 0] = 0.5 * (dv - ds / z2)
+        if periodic:
+            dv = q[V1, j, 0] - q[V1, j, nx - 1]
+            ds = q[S11, j, 0] - q[S11, j, nx - 1]
+            alpha[PL, 0] = 0.5 * (dv + ds / z1)
+            alpha[PR, 0] = 0.5 * (dv - ds / z1)
+            dv = q[V2, j, 0] - q[V2, j, nx - 1]
+            ds = q[S12, j, 0] - q[S12, j, nx - 1]
+            alpha[SL, 0] = 0.5 * (dv + ds / z2)
+            alpha[SR, 0] = 0.5 * (dv - ds / z2)
+        else:
+            dv = q[V1, j, 0] - w_left[0, j]
+            ds = q[S11, j, 0] + t_left[0, j]
+            alpha[PL, 0] = 0.0
+            alpha[PR, 0] = 0.5 * (dv - ds / z1)
+            dv = q[V2, j, 0] - w_left[1, j]
+            ds = q[S12, j, 0] + t_left[1, j]
+            alpha[SL, 0] = 0.0
+            alpha[SR, 0] = 0.5 * (dv - ds / z2)
         for f in range(1, nx):
             dv = q[V1, j, f] - q[V1, j, f - 1]
             ds = q[S11, j, f] - q[S11, j, f - 1]
@@ -78,23 +93,36 @@ def x2_rows(q, j0, j1, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, l
             ds = q[S12, j, f] - q[S12, j, f - 1]
             alpha[SL, f] = 0.5 * (dv + ds / z2)
             alpha[SR, f] = 0.5 * (dv - ds / z2)
-        dv = w_right[0, j] - q[V1, j, nx - 1]
-        ds = t_right[0, j] - q[S11, j, nx - 1]
-        alpha[PL, nx] = 0.5 * (dv + ds / z1)
-        alpha[PR, nx] = 0.0
-        dv = w_right[1, j] - q[V2, j, nx - 1]
-        ds = t_right[1, j] - q[S12, j, nx - 1]
-        alpha[SL, nx] = 0.5 * (dv + ds / z2)
-        alpha[SR, nx] = 0.0
-        # ---- limited correction strengths (rows 4..7); none on the boundary faces
-        for p in range(4, 8):
-            alpha[p, 0] = 0.0
-            alpha[p, nx] = 0.0
+        if periodic:
+            for p in range(4):
+                alpha[p, nx] = alpha[p, 0]
+        else:
+            dv = w_right[0, j] - q[V1, j, nx - 1]
+            ds = t_right[0, j] - q[S11, j, nx - 1]
+            alpha[PL, nx] = 0.5 * (dv + ds / z1)
+            alpha[PR, nx] = 0.0
+            dv = w_right[1, j] - q[V2, j, nx - 1]
+            ds = t_right[1, j] - q[S12, j, nx - 1]
+            alpha[SL, nx] = 0.5 * (dv + ds / z2)
+            alpha[SR, nx] = 0.0
+        # ---- limited correction strengths (rows 4..7); none on boundary faces, the seam's
+        # (face 0 = face nx) limited with faces 1 and nx - 1
         for f in range(1, nx):
             alpha[4 + PL, f] = k1 * _phi(limiter, alpha[PL, f + 1], alpha[PL, f]) * alpha[PL, f]
             alpha[4 + PR, f] = k1 * _phi(limiter, alpha[PR, f - 1], alpha[PR, f]) * alpha[PR, f]
             alpha[4 + SL, f] = k2 * _phi(limiter, alpha[SL, f + 1], alpha[SL, f]) * alpha[SL, f]
             alpha[4 + SR, f] = k2 * _phi(limiter, alpha[SR, f - 1], alpha[SR, f]) * alpha[SR, f]
+        if periodic:
+            alpha[4 + PL, 0] = k1 * _phi(limiter, alpha[PL, 1], alpha[PL, 0]) * alpha[PL, 0]
+            alpha[4 + PR, 0] = k1 * _phi(limiter, alpha[PR, nx - 1], alpha[PR, 0]) * alpha[PR, 0]
+            alpha[4 + SL, 0] = k2 * _phi(limiter, alpha[SL, 1], alpha[SL, 0]) * alpha[SL, 0]
+            alpha[4 + SR, 0] = k2 * _phi(limiter, alpha[SR, nx - 1], alpha[SR, 0]) * alpha[SR, 0]
+            for p in range(4, 8):
+                alpha[p, nx] = alpha[p, 0]
+        else:
+            for p in range(4, 8):
+                alpha[p, 0] = 0.0
+                alpha[p, nx] = 0.0
         # ---- update: fluctuations from faces i (right-going) and i+1 (left-going), corrections
         for i in range(nx):
             f = i + 1
@@ -201,13 +229,36 @@ def _y2_update(q, j, z1, z2, c1, c2, r, ratio, a_lo, a_hi, c_lo, c_hi):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def y2_sides(q, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, bottom, top):
-    """Waves ``[0]`` of the bottom and top side face rows into ``bottom``, ``top``
-    (2, 4, nx); their corrections ``[1]`` are zero (none on boundary faces)."""
-    bottom[1, :, :] = 0.0
-    top[1, :, :] = 0.0
-    y2_waves(q, 0, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, bottom[0])
-    y2_waves(q, q.shape[1], rho, lam, mu, w_bottom, t_bottom, w_top, t_top, top[0])
+def y2_sides(q, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, limiter, periodic, bottom,
+             top, ring):
+    """Waves ``[0]`` and corrections ``[1]`` of the bottom and top face rows into ``bottom``,
+    ``top`` (2, 4, nx). Sides: the waves from the boundary velocity and traction, no
+    corrections. ``periodic`` (bottom and top glued together): both rows are the seam, an
+    interior face row between cell rows ny - 1 and 0, limited with face rows ny - 1 and 1;
+    ``ring`` (5, 4, nx) is scratch."""
+    ny, nx = q.shape[1], q.shape[2]
+    if not periodic:
+        bottom[1, :, :] = 0.0
+        top[1, :, :] = 0.0
+        y2_waves(q, 0, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, bottom[0])
+        y2_waves(q, ny, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, top[0])
+        return
+    z1 = np.sqrt(rho * (lam + 2.0 * mu))
+    z2 = np.sqrt(rho * mu)
+    a = bottom[0]
+    for i in range(nx):
+        dv = q[V2, 0, i] - q[V2, ny - 1, i]
+        ds = q[S22, 0, i] - q[S22, ny - 1, i]
+        a[PL, i] = 0.5 * (dv + ds / z1)
+        a[PR, i] = 0.5 * (dv - ds / z1)
+        dv = q[V1, 0, i] - q[V1, ny - 1, i]
+        ds = q[S12, 0, i] - q[S12, ny - 1, i]
+        a[SL, i] = 0.5 * (dv + ds / z2)
+        a[SR, i] = 0.5 * (dv - ds / z2)
+    y2_waves(q, ny - 1, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, ring[0])
+    y2_waves(q, 1, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, ring[1])
+    y2_corrections(ring[0], a, ring[1], rho, lam, mu, dy, dt, limiter, bottom[1])
+    top[:, :, :] = bottom
 
 
 @njit(cache=True, nogil=True, error_model="numpy")

@@ -24,8 +24,13 @@ class ElasticUpdate(Stage):
     stage = "elastic_update"
     phase = "sweep"
 
-    def __init__(self, target: str, body: GridBody, order: int = 1, limiter: str = "mc"):
+    def __init__(self, target: str, body: GridBody, order: int = 1, limiter: str = "mc",
+                 periodic: tuple[str, ...] = ()):
         super().__init__(target)
+        # axes whose two sides are glued together: their seam is an interior face of the
+        # second-order scheme (the first-order one only needs the boundary contract's faces)
+        self.periodic_x = "x" in periodic
+        self.periodic_y = "y" in periodic
         self.body = body
         self.order = order
         m = body.material
@@ -57,7 +62,7 @@ class ElasticUpdate(Stage):
                                              self._x_faces[c]) for c, (j0, j1) in enumerate(self.x_chunks)])
             else:
                 threads.run_chunks(x2_rows, [(b.q, j0, j1, rho, lam, mu, b.dx, dt, w_l, t_l, w_r, t_r,
-                                              self.limiter, self._x_alpha[c])
+                                              self.limiter, self.periodic_x, self._x_alpha[c])
                                              for c, (j0, j1) in enumerate(self.x_chunks)])
             return
         bottom, top = b.sides["bottom"], b.sides["top"]
@@ -71,7 +76,8 @@ class ElasticUpdate(Stage):
             threads.run_chunks(y_rows, [(b.q, j0, j1, rho, lam, mu, b.dy, dt, ends[c], ends[c + 1],
                                          self._y_march[c]) for c, (j0, j1) in enumerate(chunks)])
         else:
-            y2_sides(b.q, rho, lam, mu, w_b, t_b, w_t, t_t, ends[0], ends[n])
+            y2_sides(b.q, rho, lam, mu, b.dy, dt, w_b, t_b, w_t, t_t, self.limiter, self.periodic_y,
+                     ends[0], ends[n], self._y_ring[0])
             for c in range(1, n):
                 y2_interface(b.q, chunks[c][0], rho, lam, mu, b.dy, dt, w_b, t_b, w_t, t_t,
                              self.limiter, ends[c], self._y_ring[0])
