@@ -83,7 +83,12 @@ def build_plan(s: Scenario) -> Plan:
             sides = ("left", "right")
         else:
             assert isinstance(body, Block)
-            split = "Godunov splitting x, y" if s.solver.order == 1 else "Strang splitting by alternating x, y and y, x"
+            if s.solver.order == 1:
+                split = "Godunov splitting x, y"
+            elif s.solver.unsplit:
+                split = "unsplit, transverse corrections (solver.unsplit = true)"
+            else:
+                split = "Strang splitting by alternating x, y and y, x"
             shape = f"2D plane-strain block of {body.cells[0]}x{body.cells[1]} cells, {split}"
             sides = ("left", "right", "bottom", "top")
         entries.append(PlanEntry("elastic_update", key,

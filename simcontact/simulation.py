@@ -87,6 +87,8 @@ class Simulation:
             self.sequences = (("x",),)
         elif scenario.solver.order == 1:
             self.sequences = (("x", "y"),)
+        elif scenario.solver.unsplit:
+            self.sequences = (("xy",),)  # one unsplit update: every side's boundary stage first
         else:
             self.sequences = (("x", "y"), ("y", "x"))
         c1_max = max(b.material.c1 for b in self.bodies.values())
@@ -104,7 +106,8 @@ class Simulation:
             if e.stage == "elastic_update":
                 bname = e.target.split(".")[1]
                 self.sweeps.append(ElasticUpdate(e.target, self.bodies[bname], s.solver.order,
-                                                 s.solver.limiter, tuple(periodic.get(bname, ()))))
+                                                 s.solver.limiter, tuple(periodic.get(bname, ())),
+                                                 unsplit=s.solver.unsplit and s.dimension == 2))
             elif e.stage in ("free_surface", "symmetry", "prescribed_velocity", "prescribed_traction"):
                 bname, side = _side_of(e.target)
                 body = self.bodies[bname]
@@ -157,7 +160,7 @@ class Simulation:
         t = self.t
         # every sweep covers [t, t + dt]: its boundary stages see the state at the sweep's start
         for axis in self.sequences[self.step % len(self.sequences)]:
-            for stage in self.boundary[axis]:
+            for stage in (self.boundary["x"] + self.boundary["y"] if axis == "xy" else self.boundary[axis]):
                 _timed(timings, stage.stage, stage.apply, t, dt)
             for sweep in self.sweeps:
                 _timed(timings, "elastic_update", sweep.sweep, axis, dt)

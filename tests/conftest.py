@@ -12,6 +12,14 @@ from simcontact.scenario import validate
 
 STEEL = {"density": 7850.0, "youngs_modulus": 210.0e9, "poissons_ratio": 0.3}
 
+# the interior schemes of a 2D body: first order, second order split, second order unsplit
+SCHEMES = [1, 2, "2u"]
+
+
+def scheme(order) -> dict:
+    """The ``[solver]`` keys of one of ``SCHEMES``."""
+    return {"order": 2, "unsplit": True} if order == "2u" else {"order": order}
+
 
 def deep_update(base: dict, extra: dict) -> dict:
     out = copy.deepcopy(base)

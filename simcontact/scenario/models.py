@@ -303,7 +303,8 @@ class Solver(_Model):
                        description=f"Courant number dt c1_max / dx, in (0, {CFL_LIMIT}]",
                        json_schema_extra=_unit("1"))
     order: Literal[1, 2] = Field(default=1, description="order of the Godunov scheme: 1, or 2 (limited "
-                                                      "wave-propagation corrections, Strang splitting in 2D)")
+                                                      "wave-propagation corrections; in 2D Strang splitting, "
+                                                      "or unsplit)")
     limiter: Literal["minmod", "mc", "superbee", "van_leer"] = Field(
         default="mc", description="wave limiter of the second-order scheme")
     contact_tolerance: float = Field(default=1e-8, gt=0,
@@ -317,6 +318,16 @@ class Solver(_Model):
     max_inner_iterations: int = Field(default=2000, ge=1, description="Uzawa iteration limit per outer step")
     diagonal_sequence: bool = Field(default=False,
                                     description="the paper's diagonal sequence: k Uzawa iterations in outer step k")
+    unsplit: bool = Field(default=False,
+                          description="2D, order 2: one unsplit update per step with transverse corrections "
+                                      "(corner transport) instead of alternating x, y sweeps: no splitting error, "
+                                      "about 2x the time per step")
+
+    @model_validator(mode="after")
+    def _unsplit_is_second_order(self) -> "Solver":
+        if self.unsplit and self.order != 2:
+            raise ValueError("unsplit = true needs order = 2 (the first-order scheme is split)")
+        return self
 
 
 class Output(_Model):

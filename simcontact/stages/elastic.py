@@ -10,6 +10,7 @@ from ..kernels.diagnostics import displacement_range
 from ..kernels.godunov import x_rows, y_faces, y_rows, y_side_faces
 from ..kernels.godunov2 import x2_rows, y2_interface, y2_rows, y2_sides
 from ..kernels.limiters import LIMITER_CODES
+from ..kernels.unsplit2 import unsplit_step
 from .base import Stage
 
 
@@ -25,7 +26,7 @@ class ElasticUpdate(Stage):
     phase = "sweep"
 
     def __init__(self, target: str, body: GridBody, order: int = 1, limiter: str = "mc",
-                 periodic: tuple[str, ...] = ()):
+                 periodic: tuple[str, ...] = (), unsplit: bool = False):
         super().__init__(target)
         # axes whose two sides are glued together: their seam is an interior face of the
         # second-order scheme (the first-order one only needs the boundary contract's faces)
@@ -38,6 +39,7 @@ class ElasticUpdate(Stage):
         self.axes = ("x",) if body.dimension == 1 else ("x", "y")
         ny, nx = body.ny, body.nx
         self.limiter = LIMITER_CODES[limiter]
+        self.unsplit = unsplit
         self.x_chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny))
         # a y chunk needs two rows at least (the second-order ends read the rows on both sides)
         self.y_chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny, min_rows=4))
@@ -46,6 +48,11 @@ class ElasticUpdate(Stage):
             self._x_faces = np.zeros((cx, 4, nx + 1))
             self._y_ends = np.zeros((cy + 1, 4, nx))  # bottom side, between chunks, top side
             self._y_march = np.zeros((cy, 2, 4, nx))
+        elif unsplit:
+            # one update per step (sweep axis "xy"), on one thread; waves, corrections and
+            # correction fluxes of every face
+            self._x_scratch = np.zeros((3, 4, ny, nx + 1))
+            self._y_scratch = np.zeros((3, 4, ny + 1, nx))
         else:
             self._x_alpha = np.zeros((cx, 8, nx + 1))
             self._y_ends = np.zeros((cy + 1, 2, 4, nx))
@@ -54,6 +61,13 @@ class ElasticUpdate(Stage):
     def sweep(self, axis: str, dt: float) -> None:
         b = self.body
         rho, lam, mu = self.rho, self.lam, self.mu
+        if axis == "xy":
+            left, right, bottom, top = (b.sides[k] for k in ("left", "right", "bottom", "top"))
+            xs, ys = self._x_scratch, self._y_scratch
+            unsplit_step(b.q, rho, lam, mu, b.dx, b.dy, dt, left.velocity, left.traction, right.velocity,
+                         right.traction, bottom.velocity, bottom.traction, top.velocity, top.traction,
+                         self.limiter, self.periodic_x, self.periodic_y, xs[0], xs[1], xs[2], ys[0], ys[1], ys[2])
+            return
         if axis == "x":
             left, right = b.sides["left"], b.sides["right"]
             w_l, t_l, w_r, t_r = left.velocity, left.traction, right.velocity, right.traction

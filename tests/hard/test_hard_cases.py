@@ -13,7 +13,7 @@ import pytest
 from simcontact.exact.layer import layer_rebound, plastic_normal_impact
 from simcontact.scenario.models import Material
 
-from ..conftest import STEEL, layer_data
+from ..conftest import SCHEMES, STEEL, layer_data
 from ..invariants import assert_contact_laws, assert_energy_bound, assert_finite
 
 M = Material(**STEEL)
@@ -176,7 +176,7 @@ def test_impedance_ratio_1_to_1000(run_data):
     assert_energy_bound(tree, rel_tol=1e-12)
 
 
-@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("order", SCHEMES)
 def test_cfl_at_the_stated_limit_2d(run_data, order):
     """CFL exactly 1 (the stated limit) in 2D with plasticity, friction and a curved die:
     completes, finite, contact laws, energy."""

@@ -11,19 +11,19 @@ from simcontact.plan import build_plan
 from simcontact.scenario import validate
 from simcontact.simulation import Simulation
 
-from ..conftest import STEEL
+from ..conftest import SCHEMES, STEEL, scheme
 from ..invariants import assert_contact_laws, assert_energy_bound, assert_finite
 
 L = 0.01
 
 
-def _plane_wave_error(kind: str, n: int, order: int = 1) -> float:
+def _plane_wave_error(kind: str, n: int, order=1) -> float:
     lam = L / np.sqrt(2)
     data = {"end_time": 1.0, "materials": {"m": STEEL},
             "bodies": {"b": {"kind": "block", "material": "m", "width": L, "height": L, "cells": [n, n],
                              "initial_wave": {"kind": kind, "direction": [1, 1], "wavelength": lam},
                              "sides": {s: {"kind": "periodic"} for s in ("left", "right", "bottom", "top")}}},
-            "solver": {"cfl": 0.9, "order": order}}
+            "solver": {"cfl": 0.9, **scheme(order)}}
     s = validate(data, "wave.toml")
     sim = Simulation(s, build_plan(s))
     b = sim.bodies["b"]
@@ -47,7 +47,7 @@ def test_oblique_plane_wave_converges_at_first_order(kind):
     assert rates.min() > 0.85, (e, rates)
 
 
-def _oblique_block(friction: float, cells_y: int = 20, width_cells: int = 200, order: int = 1):
+def _oblique_block(friction: float, cells_y: int = 20, width_cells: int = 200, order=1):
     vn0, vt0 = 10.0, 5.0
     h = 0.01
     w = h * width_cells / cells_y
@@ -57,10 +57,10 @@ def _oblique_block(friction: float, cells_y: int = 20, width_cells: int = 200, o
                              "cells": [width_cells, cells_y], "initial_velocity": [vt0, -vn0]}},
             "dies": {"floor": {"kind": "half_plane", "point": [0.0, 0.0], "normal": [0.0, 1.0]}},
             "contacts": {"c": {"body": "b", "side": "bottom", "die": "floor", "friction": friction}},
-            "solver": {"cfl": 1.0, "order": order}, "output": {"every_steps": 5}}
+            "solver": {"cfl": 1.0, **scheme(order)}, "output": {"every_steps": 5}}
 
 
-@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("order", SCHEMES)
 @pytest.mark.parametrize("friction", [0.1, 0.5])
 def test_oblique_block_on_flat_die_matches_layer(run_data, friction, order):
     """A block striking a flat die obliquely, uniform over its width, rebounds in its middle
@@ -93,10 +93,10 @@ def _indent(friction: float, yield_stress: float | None = None, velocity=(0.0, -
             "dies": {"tool": {"kind": "circle", "center": [0.0, 0.03], "radius": 0.01,
                               "motion": {"velocity": list(velocity)}}},
             "contacts": {"c": {"body": "b", "side": "top", "die": "tool", "friction": friction}},
-            "solver": {"cfl": 0.9, "order": order}, "output": {"every_steps": 10}}
+            "solver": {"cfl": 0.9, **scheme(order)}, "output": {"every_steps": 10}}
 
 
-@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("order", SCHEMES)
 def test_symmetric_indentation_gives_symmetric_result(run_data, order):
     """A cylinder pressed straight down into the middle of a block, with friction and plasticity:
     the fields are mirror-symmetric about x = 0 to round-off (relative 1e-9)."""
@@ -109,7 +109,7 @@ def test_symmetric_indentation_gives_symmetric_result(run_data, order):
         assert np.abs(f - parity * f[:, ::-1]).max() <= 1e-9 * scale, name
 
 
-@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("order", SCHEMES)
 @pytest.mark.parametrize("friction", [0.0, 0.3, 0.8])
 def test_oblique_indentation_keeps_contact_laws(run_data, friction, order):
     """A cylinder driven obliquely into an elastic–plastic block: all fields finite, no
@@ -126,18 +126,29 @@ def test_oblique_indentation_keeps_contact_laws(run_data, friction, order):
         assert tree["history"].ds.friction_work.values[-1] > 0
 
 
+@pytest.mark.parametrize("order", [2, "2u"])
 @pytest.mark.parametrize("kind", ["P", "S"])
-def test_oblique_plane_wave_converges_at_second_order(kind):
-    """Second order (MC limiter, Strang splitting): the same plane wave converges at rate ~2
-    (measured 1.87-1.93; bound 1.7) with 0.52 % relative L1 error at 64^2 (bound 0.7 %)."""
-    e = [_plane_wave_error(kind, n, order=2) for n in (32, 64, 128)]
+def test_oblique_plane_wave_converges_at_second_order(kind, order):
+    """Second order (MC limiter; split or unsplit): the same plane wave converges at rate ~2
+    (bound 1.7) with a relative L1 error at 64^2 below 0.7 %."""
+    e = [_plane_wave_error(kind, n, order=order) for n in (32, 64, 128)]
     rates = np.log2(np.array(e[:-1]) / np.array(e[1:]))
     assert e[1] < 0.007
     assert rates.min() > 1.7, (e, rates)
 
 
+@pytest.mark.parametrize("kind", ["P", "S"])
+def test_unsplit_scheme_has_no_splitting_error(kind):
+    """At 45 degrees the unsplit update (transverse corrections) is more accurate than the split
+    sweeps on the same grid (measured 0.80x on the P wave at 200^2, the same as PyClaw's unsplit
+    scheme to round-off, see README)."""
+    for n in (32, 64):
+        assert _plane_wave_error(kind, n, order="2u") < 0.9 * _plane_wave_error(kind, n, order=2)
+
+
 @pytest.mark.slow
-def test_hertz_plane_strain(run_data):
+@pytest.mark.parametrize("order", [2, "2u"])
+def test_hertz_plane_strain(run_data, order):
     """A rigid cylinder (R = 50 mm) pressed slowly (5 m/s, << c2) into a steel block on a rigid
     base gives Hertz's plane-strain contact: half-width a = sqrt(4 P R / (pi E*)) and peak
     pressure p0 = 2 P / (pi a) for the force P the contact carries. Second-order scheme,
@@ -150,7 +161,7 @@ def test_hertz_plane_strain(run_data):
                              "origin": [-W / 2, 0.0], "sides": {"bottom": {"kind": "velocity", "velocity": [0.0, 0.0]}}}},
             "dies": {"cyl": {"kind": "circle", "center": [0.0, D + R], "radius": R, "motion": {"velocity": [0.0, -V]}}},
             "contacts": {"c": {"body": "b", "side": "top", "die": "cyl"}},
-            "solver": {"cfl": 0.9, "order": 2}, "output": {"interval": 2.5e-4 / V / 5}}
+            "solver": {"cfl": 0.9, **scheme(order)}, "output": {"interval": 2.5e-4 / V / 5}}
     res, tree = run_data(data)
     c = tree["contacts/c"].ds.isel(time=-1)
     p, x = c.pressure.values, c.point_x.values
