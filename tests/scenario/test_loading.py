@@ -73,6 +73,7 @@ def test_unknown_key_suggests_nearest():
     (lambda d: d["contacts"]["impact"].update(die="anvil"), "contacts.impact.die: unknown die 'anvil'"),
     (lambda d: d["dies"]["wall"].update(position=0.009), "dies.wall.position: 0.009 m overlaps the layer"),
     (lambda d: d["bodies"]["layer"].update(material="copper"), "bodies.layer.material: unknown material 'copper'"),
+    (lambda d: d["solver"].update(unsplit=True), "solver: unsplit = true needs order = 2"),
 ])
 def test_inconsistent_scenes_are_refused(edit, expect):
     data = layer_data()
