@@ -7,13 +7,13 @@ LeVeque's corner-transport-upwind form of the wave-propagation scheme (Clawpack'
             + dt/dx (F_{i+1/2} - F_{i-1/2}) + dt/dy (G_{j+1/2} - G_{j-1/2})
 
 Waves, fluctuations and the limited correction fluxes of each direction are those of
-:mod:`.godunov2`. Each face's fluctuation, with twice its correction flux (``A-dQ + 2F`` into the
-left cell, ``A+dQ - 2F`` into the right one, as Clawpack's ``flux2``), is split by the other direction's eigenvectors, and the
-up- and down-going parts ``B+-(.)`` enter the correction fluxes ``G`` of that cell's faces
-above and below with ``-dt/(2 dx)`` (and the same with x and y exchanged): what a wave carries
-across a cell corner reaches the diagonal neighbour in the same step. One update per step
-instead of two sweeps, so no splitting error: on the oblique plane wave of ``make
-bench-peers`` it matches PyClaw's unsplit scheme (README, Benchmarks).
+:mod:`.godunov2`. What enters a cell from its x faces, with twice their correction fluxes
+(``A+dQ_{i-1/2} - 2F_{i-1/2} + A-dQ_{i+1/2} + 2F_{i+1/2}``, as Clawpack's ``flux2``), is split by
+the y eigenvectors, and the up- and down-going parts ``B+-(.)`` enter the correction fluxes ``G``
+of the cell's faces above and below with ``-dt/(2 dx)`` (and the same with x and y exchanged):
+what a wave carries across a cell corner reaches the diagonal neighbour in the same step. One
+update per step instead of two sweeps, so no splitting error: on the oblique plane wave of
+``make bench-peers`` it gives PyClaw's unsplit result to round-off (README, Benchmarks).
 
 Sides: the faces on a side take their waves from the boundary stage's velocity and traction
 (first order there, no correction) and receive no transverse part (the boundary contract fixes
@@ -21,6 +21,11 @@ their flux); the part that would cross them stays in the cell. The seam of a per
 direction is an interior face. A fluctuation in x has the structure of the x eigenvectors:
 ``(v1, v2, s11, s12)`` with ``s22 = s33 = lam/(lam + 2 mu) s11``; in y ``(v2, v1, s22, s12)``
 with ``s11 = s33 = lam/(lam + 2 mu) s22``: the correction fluxes hold those four components.
+
+Layout for speed (issue 8): one march up the rows with rings of a few rows of waves,
+corrections and transverse fluxes (no full-grid scratch), so each row's data is used while it
+is in cache. Cell row ``j`` is updated once the x data of rows ``j`` and ``j + 1`` and the y data
+of face rows ``j .. j + 2`` exist, all from state rows not yet updated.
 """
 
 import numpy as np
@@ -29,237 +34,290 @@ from numba import njit
 from ..state import S11, S12, S22, S33, V1, V2
 from .godunov2 import PL, PR, SL, SR, _phi
 
-# components of the correction fluxes: x faces (v1, s11, v2, s12), y faces (v2, s22, v1, s12)
+# components of the transverse fluxes: x faces (v1, s11, v2, s12), y faces (v2, s22, v1, s12)
 FN_V, FN_S, FT_V, FT_S = 0, 1, 2, 3
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _x_waves(q, w_left, t_left, w_right, t_right, z1, z2, periodic, wx):
-    """Wave strengths (4, ny, nx + 1) of the x faces."""
-    ny, nx = q.shape[1], q.shape[2]
-    for j in range(ny):
-        for f in range(1, nx):
-            dv = q[V1, j, f] - q[V1, j, f - 1]
-            ds = q[S11, j, f] - q[S11, j, f - 1]
-            wx[PL, j, f] = 0.5 * (dv + ds / z1)
-            wx[PR, j, f] = 0.5 * (dv - ds / z1)
-            dv = q[V2, j, f] - q[V2, j, f - 1]
-            ds = q[S12, j, f] - q[S12, j, f - 1]
-            wx[SL, j, f] = 0.5 * (dv + ds / z2)
-            wx[SR, j, f] = 0.5 * (dv - ds / z2)
-        if periodic:
-            dv = q[V1, j, 0] - q[V1, j, nx - 1]
-            ds = q[S11, j, 0] - q[S11, j, nx - 1]
-            wx[PL, j, 0] = 0.5 * (dv + ds / z1)
-            wx[PR, j, 0] = 0.5 * (dv - ds / z1)
-            dv = q[V2, j, 0] - q[V2, j, nx - 1]
-            ds = q[S12, j, 0] - q[S12, j, nx - 1]
-            wx[SL, j, 0] = 0.5 * (dv + ds / z2)
-            wx[SR, j, 0] = 0.5 * (dv - ds / z2)
-            for p in range(4):
-                wx[p, j, nx] = wx[p, j, 0]
-        else:
-            dv = q[V1, j, 0] - w_left[0, j]
-            ds = q[S11, j, 0] + t_left[0, j]
-            wx[PL, j, 0] = 0.0
-            wx[PR, j, 0] = 0.5 * (dv - ds / z1)
-            dv = q[V2, j, 0] - w_left[1, j]
-            ds = q[S12, j, 0] + t_left[1, j]
-            wx[SL, j, 0] = 0.0
-            wx[SR, j, 0] = 0.5 * (dv - ds / z2)
-            dv = w_right[0, j] - q[V1, j, nx - 1]
-            ds = t_right[0, j] - q[S11, j, nx - 1]
-            wx[PL, j, nx] = 0.5 * (dv + ds / z1)
-            wx[PR, j, nx] = 0.0
-            dv = w_right[1, j] - q[V2, j, nx - 1]
-            ds = t_right[1, j] - q[S12, j, nx - 1]
-            wx[SL, j, nx] = 0.5 * (dv + ds / z2)
-            wx[SR, j, nx] = 0.0
+def _x_row(q, j, w_left, t_left, w_right, t_right, z1, z2, k1, k2, limiter, periodic, w, c):
+    """Waves ``w`` and limited correction strengths ``c`` (4, nx + 1) of the x faces of row
+    ``j``: none on the sides; the periodic seam (face 0 = face nx) limited with faces 1, nx - 1."""
+    nx = q.shape[2]
+    for f in range(1, nx):
+        dv = q[V1, j, f] - q[V1, j, f - 1]
+        ds = q[S11, j, f] - q[S11, j, f - 1]
+        w[PL, f] = 0.5 * (dv + ds / z1)
+        w[PR, f] = 0.5 * (dv - ds / z1)
+        dv = q[V2, j, f] - q[V2, j, f - 1]
+        ds = q[S12, j, f] - q[S12, j, f - 1]
+        w[SL, f] = 0.5 * (dv + ds / z2)
+        w[SR, f] = 0.5 * (dv - ds / z2)
+    if periodic:
+        dv = q[V1, j, 0] - q[V1, j, nx - 1]
+        ds = q[S11, j, 0] - q[S11, j, nx - 1]
+        w[PL, 0] = 0.5 * (dv + ds / z1)
+        w[PR, 0] = 0.5 * (dv - ds / z1)
+        dv = q[V2, j, 0] - q[V2, j, nx - 1]
+        ds = q[S12, j, 0] - q[S12, j, nx - 1]
+        w[SL, 0] = 0.5 * (dv + ds / z2)
+        w[SR, 0] = 0.5 * (dv - ds / z2)
+        for p in range(4):
+            w[p, nx] = w[p, 0]
+    else:
+        dv = q[V1, j, 0] - w_left[0, j]
+        ds = q[S11, j, 0] + t_left[0, j]
+        w[PL, 0] = 0.0
+        w[PR, 0] = 0.5 * (dv - ds / z1)
+        dv = q[V2, j, 0] - w_left[1, j]
+        ds = q[S12, j, 0] + t_left[1, j]
+        w[SL, 0] = 0.0
+        w[SR, 0] = 0.5 * (dv - ds / z2)
+        dv = w_right[0, j] - q[V1, j, nx - 1]
+        ds = t_right[0, j] - q[S11, j, nx - 1]
+        w[PL, nx] = 0.5 * (dv + ds / z1)
+        w[PR, nx] = 0.0
+        dv = w_right[1, j] - q[V2, j, nx - 1]
+        ds = t_right[1, j] - q[S12, j, nx - 1]
+        w[SL, nx] = 0.5 * (dv + ds / z2)
+        w[SR, nx] = 0.0
+    for f in range(1, nx):
+        c[PL, f] = k1 * _phi(limiter, w[PL, f + 1], w[PL, f]) * w[PL, f]
+        c[PR, f] = k1 * _phi(limiter, w[PR, f - 1], w[PR, f]) * w[PR, f]
+        c[SL, f] = k2 * _phi(limiter, w[SL, f + 1], w[SL, f]) * w[SL, f]
+        c[SR, f] = k2 * _phi(limiter, w[SR, f - 1], w[SR, f]) * w[SR, f]
+    if periodic:
+        c[PL, 0] = k1 * _phi(limiter, w[PL, 1], w[PL, 0]) * w[PL, 0]
+        c[PR, 0] = k1 * _phi(limiter, w[PR, nx - 1], w[PR, 0]) * w[PR, 0]
+        c[SL, 0] = k2 * _phi(limiter, w[SL, 1], w[SL, 0]) * w[SL, 0]
+        c[SR, 0] = k2 * _phi(limiter, w[SR, nx - 1], w[SR, 0]) * w[SR, 0]
+        for p in range(4):
+            c[p, nx] = c[p, 0]
+    else:
+        for p in range(4):
+            c[p, 0] = 0.0
+            c[p, nx] = 0.0
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _y_waves(q, w_bottom, t_bottom, w_top, t_top, z1, z2, periodic, wy):
-    """Wave strengths (4, ny + 1, nx) of the y faces: P on (v2, s22), S on (v1, s12)."""
+def _x_across(xs, k, z1, z2, c1, c2, ratio, h, up, down, ys, hi, lo):
+    """Transverse parts of what enters each cell of a row from its x faces (waves ``xs[k]``,
+    corrections ``xs[2 + k]``): ``-h B+`` added to ``ys[hi]`` (the faces above, when ``up``)
+    and ``-h B-`` to ``ys[lo]`` (below, when ``down``), (4, nx) each. B+- is linear: one split
+    per cell gives Clawpack's two splits per face. Rows are passed as slots of two arrays, not
+    as views, so that LLVM vectorises the loop (it gives up on the alias checks of many arrays)."""
+    w = xs[k]
+    c = xs[2 + k]
+    g_hi = ys[hi]
+    g_lo = ys[lo]
+    for i in range(w.shape[1] - 1):
+        f = i + 1
+        dfv1 = (c[PL, f] + c[PR, f]) - (c[PL, i] + c[PR, i])
+        dfs11 = z1 * ((c[PL, f] - c[PR, f]) - (c[PL, i] - c[PR, i]))
+        dfv2 = (c[SL, f] + c[SR, f]) - (c[SL, i] + c[SR, i])
+        dfs12 = z2 * ((c[SL, f] - c[SR, f]) - (c[SL, i] - c[SR, i]))
+        d_v1 = c1 * w[PR, i] - c1 * w[PL, f] + 2.0 * dfv1
+        d_s11 = -z1 * c1 * w[PR, i] - z1 * c1 * w[PL, f] + 2.0 * dfs11
+        d_v2 = c2 * w[SR, i] - c2 * w[SL, f] + 2.0 * dfv2
+        d_s12 = -z2 * c2 * w[SR, i] - z2 * c2 * w[SL, f] + 2.0 * dfs12
+        d_s22 = ratio * d_s11  # in y: normal (v2, s22), tangential (v1, s12)
+        if up:  # P wave +c1 (1, -Z1), S wave +c2 (1, -Z2)
+            b = 0.5 * (d_v2 - d_s22 / z1)
+            g = 0.5 * (d_v1 - d_s12 / z2)
+            g_hi[FN_V, i] -= h * c1 * b
+            g_hi[FN_S, i] += h * z1 * c1 * b
+            g_hi[FT_V, i] -= h * c2 * g
+            g_hi[FT_S, i] += h * z2 * c2 * g
+        if down:  # P wave -c1 (1, Z1), S wave -c2 (1, Z2)
+            b = 0.5 * (d_v2 + d_s22 / z1)
+            g = 0.5 * (d_v1 + d_s12 / z2)
+            g_lo[FN_V, i] += h * c1 * b
+            g_lo[FN_S, i] += h * z1 * c1 * b
+            g_lo[FT_V, i] += h * c2 * g
+            g_lo[FT_S, i] += h * z2 * c2 * g
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _y_waves(q, g, w_bottom, t_bottom, w_top, t_top, z1, z2, periodic, a):
+    """Wave strengths ``a`` (4, nx) of face row ``g`` (0 .. ny): P on (v2, s22), S on
+    (v1, s12); rows 0 and ny are the sides, or the seam between rows ny - 1 and 0."""
     ny, nx = q.shape[1], q.shape[2]
-    for g in range(1, ny):
+    if 0 < g < ny or periodic:
+        lo = g - 1 if g > 0 else ny - 1
+        hi = g if g < ny else 0
         for i in range(nx):
-            dv = q[V2, g, i] - q[V2, g - 1, i]
-            ds = q[S22, g, i] - q[S22, g - 1, i]
-            wy[PL, g, i] = 0.5 * (dv + ds / z1)
-            wy[PR, g, i] = 0.5 * (dv - ds / z1)
-            dv = q[V1, g, i] - q[V1, g - 1, i]
-            ds = q[S12, g, i] - q[S12, g - 1, i]
-            wy[SL, g, i] = 0.5 * (dv + ds / z2)
-            wy[SR, g, i] = 0.5 * (dv - ds / z2)
-    for i in range(nx):
-        if periodic:
-            dv = q[V2, 0, i] - q[V2, ny - 1, i]
-            ds = q[S22, 0, i] - q[S22, ny - 1, i]
-            wy[PL, 0, i] = 0.5 * (dv + ds / z1)
-            wy[PR, 0, i] = 0.5 * (dv - ds / z1)
-            dv = q[V1, 0, i] - q[V1, ny - 1, i]
-            ds = q[S12, 0, i] - q[S12, ny - 1, i]
-            wy[SL, 0, i] = 0.5 * (dv + ds / z2)
-            wy[SR, 0, i] = 0.5 * (dv - ds / z2)
-            for p in range(4):
-                wy[p, ny, i] = wy[p, 0, i]
-        else:
+            dv = q[V2, hi, i] - q[V2, lo, i]
+            ds = q[S22, hi, i] - q[S22, lo, i]
+            a[PL, i] = 0.5 * (dv + ds / z1)
+            a[PR, i] = 0.5 * (dv - ds / z1)
+            dv = q[V1, hi, i] - q[V1, lo, i]
+            ds = q[S12, hi, i] - q[S12, lo, i]
+            a[SL, i] = 0.5 * (dv + ds / z2)
+            a[SR, i] = 0.5 * (dv - ds / z2)
+    elif g == 0:
+        for i in range(nx):
             dv = q[V2, 0, i] - w_bottom[1, i]
             ds = q[S22, 0, i] + t_bottom[1, i]
-            wy[PL, 0, i] = 0.0
-            wy[PR, 0, i] = 0.5 * (dv - ds / z1)
+            a[PL, i] = 0.0
+            a[PR, i] = 0.5 * (dv - ds / z1)
             dv = q[V1, 0, i] - w_bottom[0, i]
             ds = q[S12, 0, i] + t_bottom[0, i]
-            wy[SL, 0, i] = 0.0
-            wy[SR, 0, i] = 0.5 * (dv - ds / z2)
+            a[SL, i] = 0.0
+            a[SR, i] = 0.5 * (dv - ds / z2)
+    else:
+        for i in range(nx):
             dv = w_top[1, i] - q[V2, ny - 1, i]
             ds = t_top[1, i] - q[S22, ny - 1, i]
-            wy[PL, ny, i] = 0.5 * (dv + ds / z1)
-            wy[PR, ny, i] = 0.0
+            a[PL, i] = 0.5 * (dv + ds / z1)
+            a[PR, i] = 0.0
             dv = w_top[0, i] - q[V1, ny - 1, i]
             ds = t_top[0, i] - q[S12, ny - 1, i]
-            wy[SL, ny, i] = 0.5 * (dv + ds / z2)
-            wy[SR, ny, i] = 0.0
+            a[SL, i] = 0.5 * (dv + ds / z2)
+            a[SR, i] = 0.0
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _y_corrections(a_lo, a_mid, a_hi, k1, k2, limiter, c):
+    """Limited correction strengths ``c`` (4, nx) of the face row with waves ``a_mid``."""
+    for i in range(a_mid.shape[1]):
+        c[PL, i] = k1 * _phi(limiter, a_hi[PL, i], a_mid[PL, i]) * a_mid[PL, i]
+        c[PR, i] = k1 * _phi(limiter, a_lo[PR, i], a_mid[PR, i]) * a_mid[PR, i]
+        c[SL, i] = k2 * _phi(limiter, a_hi[SL, i], a_mid[SL, i]) * a_mid[SL, i]
+        c[SR, i] = k2 * _phi(limiter, a_lo[SR, i], a_mid[SR, i]) * a_mid[SR, i]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _y_across(ys, wlo, whi, clo, chi, z1, z2, c1, c2, ratio, h, periodic_x, xs):
+    """Transverse parts of what enters each cell of a row from its y faces (below: waves
+    ``ys[wlo]``, corrections ``ys[clo]``; above: ``ys[whi]``, ``ys[chi]``) into the row's x
+    faces ``xs[FX]`` (4, nx + 1), overwritten. Three loops without a dependence between
+    iterations, so that each vectorises."""
+    w_lo, w_hi, c_lo, c_hi = ys[wlo], ys[whi], ys[clo], ys[chi]
+    fx = xs[FX]
+    d = xs[DX]  # what enters each cell, in x components (v1, s11, v2, s12)
+    nx = w_lo.shape[1]
+    for i in range(nx):
+        dfv2 = (c_hi[PL, i] + c_hi[PR, i]) - (c_lo[PL, i] + c_lo[PR, i])
+        dfs22 = z1 * ((c_hi[PL, i] - c_hi[PR, i]) - (c_lo[PL, i] - c_lo[PR, i]))
+        dfv1 = (c_hi[SL, i] + c_hi[SR, i]) - (c_lo[SL, i] + c_lo[SR, i])
+        dfs12 = z2 * ((c_hi[SL, i] - c_hi[SR, i]) - (c_lo[SL, i] - c_lo[SR, i]))
+        d[FT_V, i] = c1 * w_lo[PR, i] - c1 * w_hi[PL, i] + 2.0 * dfv2
+        d[FN_S, i] = ratio * (-z1 * c1 * w_lo[PR, i] - z1 * c1 * w_hi[PL, i] + 2.0 * dfs22)
+        d[FN_V, i] = c2 * w_lo[SR, i] - c2 * w_hi[SL, i] + 2.0 * dfv1
+        d[FT_S, i] = -z2 * c2 * w_lo[SR, i] - z2 * c2 * w_hi[SL, i] + 2.0 * dfs12
+    for i in range(nx):  # down-going (-c1, -c2) parts into the face left of the cell
+        b = 0.5 * (d[FN_V, i] + d[FN_S, i] / z1)
+        g = 0.5 * (d[FT_V, i] + d[FT_S, i] / z2)
+        fx[FN_V, i] = h * c1 * b
+        fx[FN_S, i] = h * z1 * c1 * b
+        fx[FT_V, i] = h * c2 * g
+        fx[FT_S, i] = h * z2 * c2 * g
+    for p in range(4):
+        fx[p, nx] = 0.0
+    for i in range(nx):  # up-going parts into the face right of the cell
+        b = 0.5 * (d[FN_V, i] - d[FN_S, i] / z1)
+        g = 0.5 * (d[FT_V, i] - d[FT_S, i] / z2)
+        fx[FN_V, i + 1] -= h * c1 * b
+        fx[FN_S, i + 1] += h * z1 * c1 * b
+        fx[FT_V, i + 1] -= h * c2 * g
+        fx[FT_S, i + 1] += h * z2 * c2 * g
+    for p in range(4):
+        if periodic_x:  # both ends of the seam are one face: what each end received
+            total = fx[p, 0] + fx[p, nx]
+            fx[p, 0] = total
+            fx[p, nx] = total
+        else:  # sides: the boundary contract fixes their flux
+            fx[p, 0] = 0.0
+            fx[p, nx] = 0.0
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _x_increment(xs, k, z1, z2, c1, c2, rx):
+    """The x part of a row's update into ``xs[DX]`` (v1, s11, v2, s12): fluctuations from its
+    faces (waves ``xs[k]``) and the differences of the correction fluxes (``xs[2 + k]``, plus
+    the transverse ``xs[FX]``)."""
+    wx, cx, fx, d = xs[k], xs[2 + k], xs[FX], xs[DX]
+    for i in range(wx.shape[1] - 1):
+        f = i + 1
+        dq_v1 = c1 * wx[PR, i] - c1 * wx[PL, f]
+        dq_s11 = -z1 * c1 * wx[PR, i] - z1 * c1 * wx[PL, f]
+        dq_v2 = c2 * wx[SR, i] - c2 * wx[SL, f]
+        dq_s12 = -z2 * c2 * wx[SR, i] - z2 * c2 * wx[SL, f]
+        df_v1 = (cx[PL, f] + cx[PR, f]) - (cx[PL, i] + cx[PR, i]) + fx[FN_V, f] - fx[FN_V, i]
+        df_s11 = z1 * ((cx[PL, f] - cx[PR, f]) - (cx[PL, i] - cx[PR, i])) + fx[FN_S, f] - fx[FN_S, i]
+        df_v2 = (cx[SL, f] + cx[SR, f]) - (cx[SL, i] + cx[SR, i]) + fx[FT_V, f] - fx[FT_V, i]
+        df_s12 = z2 * ((cx[SL, f] - cx[SR, f]) - (cx[SL, i] - cx[SR, i])) + fx[FT_S, f] - fx[FT_S, i]
+        d[FN_V, i] = -rx * (dq_v1 + df_v1)
+        d[FN_S, i] = -rx * (dq_s11 + df_s11)
+        d[FT_V, i] = -rx * (dq_v2 + df_v2)
+        d[FT_S, i] = -rx * (dq_s12 + df_s12)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _y_increment(ys, wlo, whi, clo, chi, glo, ghi, z1, z2, c1, c2, ry):
+    """The y part of a row's update into ``ys[DY]`` (v2, s22, v1, s12), from the face rows below
+    (lo) and above (hi): waves, corrections and transverse fluxes, as :func:`_x_increment`."""
+    wy_lo, wy_hi, cy_lo, cy_hi, g_lo, g_hi = ys[wlo], ys[whi], ys[clo], ys[chi], ys[glo], ys[ghi]
+    d = ys[DY]
+    for i in range(wy_lo.shape[1]):
+        eq_v2 = c1 * wy_lo[PR, i] - c1 * wy_hi[PL, i]
+        eq_s22 = -z1 * c1 * wy_lo[PR, i] - z1 * c1 * wy_hi[PL, i]
+        eq_v1 = c2 * wy_lo[SR, i] - c2 * wy_hi[SL, i]
+        eq_s12 = -z2 * c2 * wy_lo[SR, i] - z2 * c2 * wy_hi[SL, i]
+        dg_v2 = (cy_hi[PL, i] + cy_hi[PR, i]) - (cy_lo[PL, i] + cy_lo[PR, i]) + g_hi[FN_V, i] - g_lo[FN_V, i]
+        dg_s22 = (z1 * ((cy_hi[PL, i] - cy_hi[PR, i]) - (cy_lo[PL, i] - cy_lo[PR, i]))
+                  + g_hi[FN_S, i] - g_lo[FN_S, i])
+        dg_v1 = (cy_hi[SL, i] + cy_hi[SR, i]) - (cy_lo[SL, i] + cy_lo[SR, i]) + g_hi[FT_V, i] - g_lo[FT_V, i]
+        dg_s12 = (z2 * ((cy_hi[SL, i] - cy_hi[SR, i]) - (cy_lo[SL, i] - cy_lo[SR, i]))
+                  + g_hi[FT_S, i] - g_lo[FT_S, i])
+        d[FN_V, i] = -ry * (eq_v2 + dg_v2)
+        d[FN_S, i] = -ry * (eq_s22 + dg_s22)
+        d[FT_V, i] = -ry * (eq_v1 + dg_v1)
+        d[FT_S, i] = -ry * (eq_s12 + dg_s12)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _update_row(q, j, ratio, dx_, dy_):
+    """Add the x part ``dx_`` (v1, s11, v2, s12) and the y part ``dy_`` (v2, s22, v1, s12) of the
+    update to cell row ``j``; the other normal stresses follow ``lam/(lam + 2 mu)``."""
+    for i in range(q.shape[2]):
+        ds11 = dx_[FN_S, i]
+        ds22 = dy_[FN_S, i]
+        q[V1, j, i] += dx_[FN_V, i] + dy_[FT_V, i]
+        q[V2, j, i] += dx_[FT_V, i] + dy_[FN_V, i]
+        q[S11, j, i] += ds11 + ratio * ds22
+        q[S22, j, i] += ratio * ds11 + ds22
+        q[S33, j, i] += ratio * (ds11 + ds22)
+        q[S12, j, i] += dx_[FT_S, i] + dy_[FT_S, i]
+
+
+# slots of the y scratch ``ys``: rings of interior face rows (by g % 3), side and seam rows
+WY, CY, GY, WY_0, WY_N, CY_SEAM, GY_SEAM, ZERO, TMP, DY = 0, 3, 6, 9, 10, 11, 12, 13, 14, 15
+# slots of the x scratch ``xs``: waves and corrections of rows j, j + 1 (by j % 2), transverse
+# fluxes of row j, the x part of its update
+FX, DX = 4, 5
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _limited(c, w, k1, k2, limiter, r, f, up, down):
-    """Limited correction strengths of x face [r, f] (upwind faces ``up`` / ``down``)."""
-    c[PL, r, f] = k1 * _phi(limiter, w[PL, r, up], w[PL, r, f]) * w[PL, r, f]
-    c[PR, r, f] = k1 * _phi(limiter, w[PR, r, down], w[PR, r, f]) * w[PR, r, f]
-    c[SL, r, f] = k2 * _phi(limiter, w[SL, r, up], w[SL, r, f]) * w[SL, r, f]
-    c[SR, r, f] = k2 * _phi(limiter, w[SR, r, down], w[SR, r, f]) * w[SR, r, f]
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _x_corrections(wx, k1, k2, limiter, periodic, cx):
-    """Limited correction strengths (4, ny, nx + 1) of the x faces: none on sides; the
-    periodic seam (face 0 = face nx) limited with faces 1 and nx - 1."""
-    ny, nx = wx.shape[1], wx.shape[2] - 1
-    for j in range(ny):
-        for f in range(1, nx):
-            _limited(cx, wx, k1, k2, limiter, j, f, f + 1, f - 1)
-        if periodic:
-            _limited(cx, wx, k1, k2, limiter, j, 0, 1, nx - 1)
-            for p in range(4):
-                cx[p, j, nx] = cx[p, j, 0]
-        else:
-            for p in range(4):
-                cx[p, j, 0] = 0.0
-                cx[p, j, nx] = 0.0
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _y_corrections(wy, k1, k2, limiter, periodic, cy):
-    """Limited correction strengths (4, ny + 1, nx) of the y faces, as :func:`_x_corrections`."""
-    ny, nx = wy.shape[1] - 1, wy.shape[2]
-    for g in range(1, ny):
-        for i in range(nx):
-            cy[PL, g, i] = k1 * _phi(limiter, wy[PL, g + 1, i], wy[PL, g, i]) * wy[PL, g, i]
-            cy[PR, g, i] = k1 * _phi(limiter, wy[PR, g - 1, i], wy[PR, g, i]) * wy[PR, g, i]
-            cy[SL, g, i] = k2 * _phi(limiter, wy[SL, g + 1, i], wy[SL, g, i]) * wy[SL, g, i]
-            cy[SR, g, i] = k2 * _phi(limiter, wy[SR, g - 1, i], wy[SR, g, i]) * wy[SR, g, i]
-    for i in range(nx):
-        if periodic:
-            cy[PL, 0, i] = k1 * _phi(limiter, wy[PL, 1, i], wy[PL, 0, i]) * wy[PL, 0, i]
-            cy[PR, 0, i] = k1 * _phi(limiter, wy[PR, ny - 1, i], wy[PR, 0, i]) * wy[PR, 0, i]
-            cy[SL, 0, i] = k2 * _phi(limiter, wy[SL, 1, i], wy[SL, 0, i]) * wy[SL, 0, i]
-            cy[SR, 0, i] = k2 * _phi(limiter, wy[SR, ny - 1, i], wy[SR, 0, i]) * wy[SR, 0, i]
-            for p in range(4):
-                cy[p, ny, i] = cy[p, 0, i]
-        else:
-            for p in range(4):
-                cy[p, 0, i] = 0.0
-                cy[p, ny, i] = 0.0
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _x_across(wx, cx, z1, z2, c1, c2, ratio, h, periodic_y, gy):
-    """The x fluctuations' transverse parts into ``gy`` (4, ny + 1, nx), overwritten.
-
-    What enters cell (j, i) from its x faces, ``A+dQ_i - 2F_i + A-dQ_{i+1} + 2F_{i+1}``
-    (Clawpack splits each face's part apart; B+- is linear, so one split per cell is the same),
-    split by the y eigenvectors: ``-h B+`` to the face above, ``-h B-`` to the face below."""
-    ny, nx = wx.shape[1], wx.shape[2] - 1
-    gy[:, 0, :] = 0.0
-    for j in range(ny):
-        up = j + 1 < ny or periodic_y
-        down = j > 0 or periodic_y
-        gy[:, j + 1, :] = 0.0  # row j + 1 receives from cell rows j and j + 1: first from j
-        for i in range(nx):
-            f = i + 1
-            dfv1 = (cx[PL, j, f] + cx[PR, j, f]) - (cx[PL, j, i] + cx[PR, j, i])
-            dfs11 = z1 * ((cx[PL, j, f] - cx[PR, j, f]) - (cx[PL, j, i] - cx[PR, j, i]))
-            dfv2 = (cx[SL, j, f] + cx[SR, j, f]) - (cx[SL, j, i] + cx[SR, j, i])
-            dfs12 = z2 * ((cx[SL, j, f] - cx[SR, j, f]) - (cx[SL, j, i] - cx[SR, j, i]))
-            d_v1 = c1 * wx[PR, j, i] - c1 * wx[PL, j, f] + 2.0 * dfv1
-            d_s11 = -z1 * c1 * wx[PR, j, i] - z1 * c1 * wx[PL, j, f] + 2.0 * dfs11
-            d_v2 = c2 * wx[SR, j, i] - c2 * wx[SL, j, f] + 2.0 * dfv2
-            d_s12 = -z2 * c2 * wx[SR, j, i] - z2 * c2 * wx[SL, j, f] + 2.0 * dfs12
-            # in y: normal (v2, s22 = ratio s11), tangential (v1, s12)
-            d_s22 = ratio * d_s11
-            if up:  # P wave +c1 (1, -Z1), S wave +c2 (1, -Z2)
-                b = 0.5 * (d_v2 - d_s22 / z1)
-                g = 0.5 * (d_v1 - d_s12 / z2)
-                gy[FN_V, j + 1, i] -= h * c1 * b
-                gy[FN_S, j + 1, i] += h * z1 * c1 * b
-                gy[FT_V, j + 1, i] -= h * c2 * g
-                gy[FT_S, j + 1, i] += h * z2 * c2 * g
-            if down:  # P wave -c1 (1, Z1), S wave -c2 (1, Z2)
-                b = 0.5 * (d_v2 + d_s22 / z1)
-                g = 0.5 * (d_v1 + d_s12 / z2)
-                gy[FN_V, j, i] += h * c1 * b
-                gy[FN_S, j, i] += h * z1 * c1 * b
-                gy[FT_V, j, i] += h * c2 * g
-                gy[FT_S, j, i] += h * z2 * c2 * g
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _y_across(wy, cy, z1, z2, c1, c2, ratio, h, periodic_x, fx):
-    """The y fluctuations' transverse parts into ``fx`` (4, ny, nx + 1), overwritten; as
-    :func:`_x_across` with x and y exchanged."""
-    ny, nx = wy.shape[1] - 1, wy.shape[2]
-    for j in range(ny):
-        g_ = j + 1
-        fx[:, j, :] = 0.0
-        for i in range(nx):
-            dfv2 = (cy[PL, g_, i] + cy[PR, g_, i]) - (cy[PL, j, i] + cy[PR, j, i])
-            dfs22 = z1 * ((cy[PL, g_, i] - cy[PR, g_, i]) - (cy[PL, j, i] - cy[PR, j, i]))
-            dfv1 = (cy[SL, g_, i] + cy[SR, g_, i]) - (cy[SL, j, i] + cy[SR, j, i])
-            dfs12 = z2 * ((cy[SL, g_, i] - cy[SR, g_, i]) - (cy[SL, j, i] - cy[SR, j, i]))
-            d_v2 = c1 * wy[PR, j, i] - c1 * wy[PL, g_, i] + 2.0 * dfv2
-            d_s22 = -z1 * c1 * wy[PR, j, i] - z1 * c1 * wy[PL, g_, i] + 2.0 * dfs22
-            d_v1 = c2 * wy[SR, j, i] - c2 * wy[SL, g_, i] + 2.0 * dfv1
-            d_s12 = -z2 * c2 * wy[SR, j, i] - z2 * c2 * wy[SL, g_, i] + 2.0 * dfs12
-            # in x: normal (v1, s11 = ratio s22), tangential (v2, s12)
-            d_s11 = ratio * d_s22
-            b = 0.5 * (d_v1 - d_s11 / z1)
-            g = 0.5 * (d_v2 - d_s12 / z2)
-            fx[FN_V, j, i + 1] -= h * c1 * b
-            fx[FN_S, j, i + 1] += h * z1 * c1 * b
-            fx[FT_V, j, i + 1] -= h * c2 * g
-            fx[FT_S, j, i + 1] += h * z2 * c2 * g
-            b = 0.5 * (d_v1 + d_s11 / z1)
-            g = 0.5 * (d_v2 + d_s12 / z2)
-            fx[FN_V, j, i] += h * c1 * b
-            fx[FN_S, j, i] += h * z1 * c1 * b
-            fx[FT_V, j, i] += h * c2 * g
-            fx[FT_S, j, i] += h * z2 * c2 * g
-        if not periodic_x:  # sides: the boundary contract fixes their flux
-            for p in range(4):
-                fx[p, j, 0] = 0.0
-                fx[p, j, nx] = 0.0
+def _slot(g, ny, periodic, ring, seam, side_0, side_n):
+    """The ``ys`` slot of face row ``g``: interior rows ``ring + g % 3``; rows 0 and ny are one
+    ``seam`` when periodic, else ``side_0`` and ``side_n``."""
+    if 0 < g < ny:
+        return ring + g % 3
+    if periodic:
+        return seam
+    return side_0 if g == 0 else side_n
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def unsplit_step(q, rho, lam, mu, dx, dy, dt, w_left, t_left, w_right, t_right, w_bottom,
-                 t_bottom, w_top, t_top, limiter, periodic_x, periodic_y, wx, cx, fx, wy, cy, gy):
+                 t_bottom, w_top, t_top, limiter, periodic_x, periodic_y, xs, ys):
     """Advance ``q`` (NQ, ny, nx) by ``dt`` with the unsplit second-order scheme, in place.
 
     Side velocities and tractions (2, ny) left / right and (2, nx) bottom / top as in
     :mod:`.godunov`, all from the state at the start of the step; ``limiter`` a code of
-    :data:`.limiters.LIMITER_CODES`; ``periodic_x`` / ``periodic_y`` glue opposite sides.
-    Scratch, float64: ``wx, cx, fx`` (4, ny, nx + 1), ``wy, cy, gy`` (4, ny + 1, nx).
+    :data:`.limiters.LIMITER_CODES`; ``periodic_x`` / ``periodic_y`` glue opposite sides (at
+    least 2 cells along a periodic direction). Scratch, float64: ``xs`` (6, 4, nx + 1),
+    ``ys`` (16, 4, nx).
     """
     ny, nx = q.shape[1], q.shape[2]
     m = lam + 2.0 * mu
@@ -270,64 +328,56 @@ def unsplit_step(q, rho, lam, mu, dx, dy, dt, w_left, t_left, w_right, t_right, 
     ratio = lam / m
     rx = dt / dx
     ry = dt / dy
-    _x_waves(q, w_left, t_left, w_right, t_right, z1, z2, periodic_x, wx)
-    _y_waves(q, w_bottom, t_bottom, w_top, t_top, z1, z2, periodic_y, wy)
-    _x_corrections(wx, 0.5 * c1 * (1.0 - rx * c1), 0.5 * c2 * (1.0 - rx * c2), limiter, periodic_x, cx)
-    _y_corrections(wy, 0.5 * c1 * (1.0 - ry * c1), 0.5 * c2 * (1.0 - ry * c2), limiter, periodic_y, cy)
-    # the transverse parts of each direction's fluctuations, into the other's faces
-    _x_across(wx, cx, z1, z2, c1, c2, ratio, 0.5 * rx, periodic_y, gy)
-    _y_across(wy, cy, z1, z2, c1, c2, ratio, 0.5 * ry, periodic_x, fx)
-    if periodic_x:  # both ends of the seam are one face: add what each end received
-        for j in range(ny):
-            for p in range(4):
-                total = fx[p, j, 0] + fx[p, j, nx]
-                fx[p, j, 0] = total
-                fx[p, j, nx] = total
-    if periodic_y:
-        for i in range(nx):
-            for p in range(4):
-                total = gy[p, 0, i] + gy[p, ny, i]
-                gy[p, 0, i] = total
-                gy[p, ny, i] = total
-    # update: fluctuations into each cell, then the correction flux differences
+    kx1, kx2 = 0.5 * c1 * (1.0 - rx * c1), 0.5 * c2 * (1.0 - rx * c2)
+    ky1, ky2 = 0.5 * c1 * (1.0 - ry * c1), 0.5 * c2 * (1.0 - ry * c2)
+    hx, hy = 0.5 * rx, 0.5 * ry
+    per = periodic_y
+    ys[ZERO, :, :] = 0.0
+    ys[GY_SEAM, :, :] = 0.0
+
+    def wy_slot(g):
+        return _slot(g, ny, per, WY, WY_0, WY_0, WY_N)
+
+    def cy_slot(g):
+        return _slot(g, ny, per, CY, CY_SEAM, ZERO, ZERO)
+
+    def gy_slot(g):
+        return _slot(g, ny, per, GY, GY_SEAM, ZERO, ZERO)
+
+    # ---- prologue: y waves of face rows 0 and 1, x data of row 0, the periodic seam
+    _y_waves(q, 0, w_bottom, t_bottom, w_top, t_top, z1, z2, per, ys[WY_0])
+    _y_waves(q, 1, w_bottom, t_bottom, w_top, t_top, z1, z2, per, ys[wy_slot(1)])
+    if per:
+        _y_waves(q, ny - 1, w_bottom, t_bottom, w_top, t_top, z1, z2, True, ys[TMP])
+        _y_corrections(ys[TMP], ys[WY_0], ys[wy_slot(1)], ky1, ky2, limiter, ys[CY_SEAM])
+        # the up-going part of the top row's x fluctuations crosses the seam into row 0
+        _x_row(q, ny - 1, w_left, t_left, w_right, t_right, z1, z2, kx1, kx2, limiter, periodic_x,
+               xs[1], xs[3])
+        _x_across(xs, 1, z1, z2, c1, c2, ratio, hx, True, False, ys, GY_SEAM, GY_SEAM)
+    _x_row(q, 0, w_left, t_left, w_right, t_right, z1, z2, kx1, kx2, limiter, periodic_x, xs[0], xs[2])
+    if 1 < ny:
+        ys[gy_slot(1), :, :] = 0.0
+    _x_across(xs, 0, z1, z2, c1, c2, ratio, hx, 1 < ny or per, per, ys, gy_slot(1), gy_slot(0))
+    # ---- march up the rows
     for j in range(ny):
-        for i in range(nx):
-            f = i + 1
-            g = j + 1
-            # x: A+dQ from face i, A-dQ from face i + 1
-            dq_v1 = c1 * wx[PR, j, i] - c1 * wx[PL, j, f]
-            dq_s11 = -z1 * c1 * wx[PR, j, i] - z1 * c1 * wx[PL, j, f]
-            dq_v2 = c2 * wx[SR, j, i] - c2 * wx[SL, j, f]
-            dq_s12 = -z2 * c2 * wx[SR, j, i] - z2 * c2 * wx[SL, j, f]
-            # correction fluxes: the face's own (from cx) plus the transverse part (fx)
-            df_v1 = (cx[PL, j, f] + cx[PR, j, f]) - (cx[PL, j, i] + cx[PR, j, i]) + fx[FN_V, j, f] - fx[FN_V, j, i]
-            df_s11 = (z1 * ((cx[PL, j, f] - cx[PR, j, f]) - (cx[PL, j, i] - cx[PR, j, i]))
-                      + fx[FN_S, j, f] - fx[FN_S, j, i])
-            df_v2 = (cx[SL, j, f] + cx[SR, j, f]) - (cx[SL, j, i] + cx[SR, j, i]) + fx[FT_V, j, f] - fx[FT_V, j, i]
-            df_s12 = (z2 * ((cx[SL, j, f] - cx[SR, j, f]) - (cx[SL, j, i] - cx[SR, j, i]))
-                      + fx[FT_S, j, f] - fx[FT_S, j, i])
-            ds11 = -rx * (dq_s11 + df_s11)
-            dx_s12 = -rx * (dq_s12 + df_s12)
-            dx_v1 = -rx * (dq_v1 + df_v1)
-            dx_v2 = -rx * (dq_v2 + df_v2)
-            # y: B+dQ from face j, B-dQ from face j + 1 (P on v2, s22; S on v1, s12)
-            eq_v2 = c1 * wy[PR, j, i] - c1 * wy[PL, g, i]
-            eq_s22 = -z1 * c1 * wy[PR, j, i] - z1 * c1 * wy[PL, g, i]
-            eq_v1 = c2 * wy[SR, j, i] - c2 * wy[SL, g, i]
-            eq_s12 = -z2 * c2 * wy[SR, j, i] - z2 * c2 * wy[SL, g, i]
-            dg_v2 = (cy[PL, g, i] + cy[PR, g, i]) - (cy[PL, j, i] + cy[PR, j, i]) + gy[FN_V, g, i] - gy[FN_V, j, i]
-            dg_s22 = (z1 * ((cy[PL, g, i] - cy[PR, g, i]) - (cy[PL, j, i] - cy[PR, j, i]))
-                      + gy[FN_S, g, i] - gy[FN_S, j, i])
-            dg_v1 = (cy[SL, g, i] + cy[SR, g, i]) - (cy[SL, j, i] + cy[SR, j, i]) + gy[FT_V, g, i] - gy[FT_V, j, i]
-            dg_s12 = (z2 * ((cy[SL, g, i] - cy[SR, g, i]) - (cy[SL, j, i] - cy[SR, j, i]))
-                      + gy[FT_S, g, i] - gy[FT_S, j, i])
-            ds22 = -ry * (eq_s22 + dg_s22)
-            dy_s12 = -ry * (eq_s12 + dg_s12)
-            dy_v2 = -ry * (eq_v2 + dg_v2)
-            dy_v1 = -ry * (eq_v1 + dg_v1)
-            q[V1, j, i] += dx_v1 + dy_v1
-            q[V2, j, i] += dx_v2 + dy_v2
-            q[S11, j, i] += ds11 + ratio * ds22
-            q[S22, j, i] += ratio * ds11 + ds22
-            q[S33, j, i] += ratio * (ds11 + ds22)
-            q[S12, j, i] += dx_s12 + dy_s12
+        if j + 1 < ny:  # x data of row j + 1, its transverse parts into face rows j + 1, j + 2
+            k = (j + 1) % 2
+            _x_row(q, j + 1, w_left, t_left, w_right, t_right, z1, z2, kx1, kx2, limiter, periodic_x,
+                   xs[k], xs[2 + k])
+            if j + 2 < ny:
+                ys[gy_slot(j + 2), :, :] = 0.0
+            # into face row ny: the side (dropped) or the seam (counted in the prologue)
+            _x_across(xs, k, z1, z2, c1, c2, ratio, hx, j + 2 < ny, True, ys, gy_slot(j + 2), gy_slot(j + 1))
+        if j + 2 < ny:
+            _y_waves(q, j + 2, w_bottom, t_bottom, w_top, t_top, z1, z2, per, ys[wy_slot(j + 2)])
+        elif j + 2 == ny and not per:
+            _y_waves(q, ny, w_bottom, t_bottom, w_top, t_top, z1, z2, False, ys[WY_N])
+        if j + 1 < ny:
+            _y_corrections(ys[wy_slot(j)], ys[wy_slot(j + 1)], ys[wy_slot(j + 2)], ky1, ky2, limiter,
+                           ys[cy_slot(j + 1)])
+        _y_across(ys, wy_slot(j), wy_slot(j + 1), cy_slot(j), cy_slot(j + 1), z1, z2, c1, c2, ratio, hy,
+                  periodic_x, xs)
+        _x_increment(xs, j % 2, z1, z2, c1, c2, rx)
+        _y_increment(ys, wy_slot(j), wy_slot(j + 1), cy_slot(j), cy_slot(j + 1), gy_slot(j), gy_slot(j + 1),
+                     z1, z2, c1, c2, ry)
+        _update_row(q, j, ratio, xs[DX], ys[DY])

@@ -49,10 +49,12 @@ class ElasticUpdate(Stage):
             self._y_ends = np.zeros((cy + 1, 4, nx))  # bottom side, between chunks, top side
             self._y_march = np.zeros((cy, 2, 4, nx))
         elif unsplit:
-            # one update per step (sweep axis "xy"), on one thread; waves, corrections and
-            # correction fluxes of every face
-            self._x_scratch = np.zeros((3, 4, ny, nx + 1))
-            self._y_scratch = np.zeros((3, 4, ny + 1, nx))
+            # one update per step (sweep axis "xy"), on one thread; rings of a few rows of
+            # waves, corrections and transverse fluxes
+            if (self.periodic_x and nx < 2) or (self.periodic_y and ny < 2):
+                raise ValueError(f"{target}: solver.unsplit needs at least 2 cells along a periodic direction")
+            self._x_scratch = np.zeros((6, 4, nx + 1))
+            self._y_scratch = np.zeros((16, 4, nx))
         else:
             self._x_alpha = np.zeros((cx, 8, nx + 1))
             self._y_ends = np.zeros((cy + 1, 2, 4, nx))
@@ -66,7 +68,7 @@ class ElasticUpdate(Stage):
             xs, ys = self._x_scratch, self._y_scratch
             unsplit_step(b.q, rho, lam, mu, b.dx, b.dy, dt, left.velocity, left.traction, right.velocity,
                          right.traction, bottom.velocity, bottom.traction, top.velocity, top.traction,
-                         self.limiter, self.periodic_x, self.periodic_y, xs[0], xs[1], xs[2], ys[0], ys[1], ys[2])
+                         self.limiter, self.periodic_x, self.periodic_y, xs, ys)
             return
         if axis == "x":
             left, right = b.sides["left"], b.sides["right"]
