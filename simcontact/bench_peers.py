@@ -7,7 +7,8 @@ initial state) at CFL 0.9: the same fixed time step and number of steps in both 
 run (PyClaw in a subprocess of the peers environment, :mod:`simcontact.bench_pyclaw`), and the
 table gives the median time per step of each, their ratio, million cell-updates/s, and the
 relative L1 error of the velocities of each against :func:`simcontact.exact.plane_wave`'s exact
-solution (the metric of the project's convergence tests).
+solution (the metric of the project's convergence tests). Second order runs simcontact twice
+against the one PyClaw run: split (the default) and ``solver.unsplit = true``.
 
     python -m simcontact.bench_peers --peers-python .venv-peers/bin/python [--sizes 200 400 800] [--markdown]
 """
@@ -65,14 +66,14 @@ def l1_velocity_error(v1: np.ndarray, v2: np.ndarray, exact: np.ndarray) -> floa
     return float(err / (np.abs(exact[V1]).mean() + np.abs(exact[V2]).mean()))
 
 
-def run_simcontact(n: int, order: int) -> dict:
+def run_simcontact(n: int, order: int, unsplit: bool = False) -> dict:
     dt, steps, _ = _steps(n)
     data = {"end_time": 1.0, "materials": {"steel": STEEL},
             "bodies": {"b": {"kind": "block", "material": "steel", "width": 1.0, "height": 1.0, "cells": [n, n],
                              "initial_wave": {"kind": "P", "direction": [1, 1], "wavelength": WAVELENGTH,
                                               "amplitude": AMPLITUDE},
                              "sides": {s: {"kind": "periodic"} for s in ("left", "right", "bottom", "top")}}},
-            "solver": {"cfl": CFL, "order": order, "limiter": "mc"}}
+            "solver": {"cfl": CFL, "order": order, "limiter": "mc", "unsplit": unsplit}}
     s = validate(data, "bench-peers")
     sim = Simulation(s, build_plan(s))
     times = []
@@ -84,6 +85,7 @@ def run_simcontact(n: int, order: int) -> dict:
     return {"median_s": float(np.median(times[1:] or times)), "mean_s": float(np.mean(times)), "steps": steps,
             "error": l1_velocity_error(q[V1], q[V2], _exact(n, sim.t)),
             "solver": "simcontact order 1, Godunov splitting" if order == 1
+            else "simcontact order 2, unsplit, transverse corrections, MC" if unsplit
             else "simcontact order 2, split (x, y / y, x alternating), MC"}
 
 
@@ -133,8 +135,10 @@ def main(argv: list[str] | None = None) -> None:
                 dt, steps, period = _steps(n)
                 console.print(f"{n}^2, order {order}: {steps} steps of {dt:.3e} s (one period, {period:.3e} s) ...")
                 pc = run_pyclaw(a.peers_python, n, order, Path(tmp))  # the two codes alternate
-                sc = run_simcontact(n, order)
-                rows.append({"n": n, "order": order, "steps": steps, "pyclaw": pc, "simcontact": sc})
+                for unsplit in ((False,) if order == 1 else (False, True)):
+                    sc = run_simcontact(n, order, unsplit)
+                    rows.append({"n": n, "order": order, "label": f"{order}{' unsplit' if unsplit else ''}",
+                                 "steps": steps, "pyclaw": pc, "simcontact": sc})
     table = Table(title=f"2D periodic oblique plane P wave, steel, one period at CFL 0.9 "
                         f"(median time per step; simcontact on {thread_count()} thread(s))")
     for col in ("cells", "order", "steps", "PyClaw ms/step", "simcontact ms/step", "PyClaw / simcontact",
@@ -142,14 +146,14 @@ def main(argv: list[str] | None = None) -> None:
         table.add_column(col, justify="right")
     for r in rows:
         pc, sc, cells = r["pyclaw"], r["simcontact"], r["n"] ** 2
-        table.add_row(f"{r['n']}^2", str(r["order"]), str(r["steps"]), f"{pc['median_s'] * 1e3:.2f}",
+        table.add_row(f"{r['n']}^2", r["label"], str(r["steps"]), f"{pc['median_s'] * 1e3:.2f}",
                       f"{sc['median_s'] * 1e3:.2f}", f"{pc['median_s'] / sc['median_s']:.1f}",
                       f"{cells / pc['median_s'] / 1e6:.1f}", f"{cells / sc['median_s'] / 1e6:.1f}",
                       f"{pc['error']:.2e}", f"{sc['error']:.2e}")
     console.print(table)
     console.print("schemes: " + "; ".join(sorted({r[k]["solver"] for r in rows for k in ("pyclaw", "simcontact")})))
     console.print("PyClaw sign check (sigma_11 relative L1 error as read / with the sign flipped): "
-                  + ", ".join(f"{r['n']}^2 o{r['order']}: {r['pyclaw']['stress_error']:.1e} / "
+                  + ", ".join(f"{r['n']}^2 o{r['label']}: {r['pyclaw']['stress_error']:.1e} / "
                               f"{r['pyclaw']['stress_error_flipped']:.1e}" for r in rows))
     if a.markdown:
         print("| cells | order | steps | PyClaw ms/step | simcontact ms/step | PyClaw / simcontact "
@@ -157,7 +161,7 @@ def main(argv: list[str] | None = None) -> None:
         print("|---|---|---|---|---|---|---|---|---|---|")
         for r in rows:
             pc, sc, cells = r["pyclaw"], r["simcontact"], r["n"] ** 2
-            print(f"| {r['n']}² | {r['order']} | {r['steps']} | {pc['median_s'] * 1e3:.2f} | {sc['median_s'] * 1e3:.2f} "
+            print(f"| {r['n']}² | {r['label']} | {r['steps']} | {pc['median_s'] * 1e3:.2f} | {sc['median_s'] * 1e3:.2f} "
                   f"| {pc['median_s'] / sc['median_s']:.1f} | {cells / pc['median_s'] / 1e6:.1f} "
                   f"| {cells / sc['median_s'] / 1e6:.1f} | {pc['error']:.2e} | {sc['error']:.2e} |")
     if a.json:
