@@ -78,19 +78,21 @@ class Simulation:
         self.contacts: dict[str, DieContact | BodyContact] = {}
         self.plastic: dict[str, PlasticCorrection] = {}
         self._build()
-        # sweep axes per step, each over the whole step: Godunov splitting for first order; for second order
-        # the sweep order alternates (x, y then y, x), Strang splitting over each pair of steps.
-        # Alternating rather than x/2, y, x/2 keeps every sweep at the full step's Courant
-        # number, where the limited corrections are least dispersive: on the oblique plane wave
-        # it is 1.4x more accurate, with two sweeps per step instead of three.
+        # per step: (boundary stages of these axes, then this sweep of every body), in turn.
+        # First order: Godunov splitting x, y, in one pass over the state (the x sweep of the
+        # rows the y stages read first: ElasticUpdate's "x ends"). Second order: the sweep order
+        # alternates (x, y then y, x), Strang splitting over each pair of steps; alternating
+        # rather than x/2, y, x/2 keeps every sweep at the full step's Courant number, where the
+        # limited corrections are least dispersive (on the oblique plane wave 1.4x more accurate,
+        # with two sweeps per step instead of three). Unsplit: all sides, then one update.
         if scenario.dimension == 1:
-            self.sequences = (("x",),)
+            self.sequences = (((("x",), "x"),),)
         elif scenario.solver.order == 1:
-            self.sequences = (("x", "y"),)
+            self.sequences = (((("x",), "x ends"), (("y",), "y after x ends")),)
         elif scenario.solver.unsplit:
-            self.sequences = (("xy",),)  # one unsplit update: every side's boundary stage first
+            self.sequences = (((("x", "y"), "xy"),),)
         else:
-            self.sequences = (("x", "y"), ("y", "x"))
+            self.sequences = (((("x",), "x"), (("y",), "y")), ((("y",), "y"), (("x",), "x")))
         c1_max = max(b.material.c1 for b in self.bodies.values())
         self.dt_max = scenario.solver.cfl * min(b.min_spacing for b in self.bodies.values()) / c1_max
 
@@ -159,11 +161,12 @@ class Simulation:
         under its stage name (``elastic_update`` for the sweeps) — for benchmarks."""
         t = self.t
         # every sweep covers [t, t + dt]: its boundary stages see the state at the sweep's start
-        for axis in self.sequences[self.step % len(self.sequences)]:
-            for stage in (self.boundary["x"] + self.boundary["y"] if axis == "xy" else self.boundary[axis]):
-                _timed(timings, stage.stage, stage.apply, t, dt)
+        for stage_axes, sweep_axis in self.sequences[self.step % len(self.sequences)]:
+            for axis in stage_axes:
+                for stage in self.boundary[axis]:
+                    _timed(timings, stage.stage, stage.apply, t, dt)
             for sweep in self.sweeps:
-                _timed(timings, "elastic_update", sweep.sweep, axis, dt)
+                _timed(timings, "elastic_update", sweep.sweep, sweep_axis, dt)
         for stage in self.post:
             _timed(timings, stage.stage, stage.apply, t, dt)
         self.step += 1

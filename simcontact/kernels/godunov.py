@@ -123,13 +123,21 @@ def y_side_faces(w_bottom, t_bottom, w_top, t_top, bottom, top):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march):
+def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march, interleave_x, dx, w_left, t_left,
+           w_right, t_right, x_faces):
     """Advance rows ``j0 .. j1 - 1`` by ``dt`` with the y-direction operator, in place,
     marching up.
 
     ``below`` / ``above`` (4, nx) are the faces under row ``j0`` and over row ``j1 - 1``, taken
     from the state before the sweep (a side, or the faces between row chunks: read only);
     ``march`` (2, 4, nx) is scratch, the two rows of faces of the march used in turn.
+
+    ``interleave_x``: the x sweep of the step is done in the same march (one pass over the
+    state instead of two, for memory bandwidth): row ``j + 1`` is x-swept just before the faces
+    between rows ``j`` and ``j + 1`` are computed. The end rows ``j0`` and ``j1 - 1`` must have been
+    x-swept before (they are what the y boundary stages read); ``dx``, the left / right side
+    velocities and tractions and ``x_faces`` (4, nx + 1) as in :func:`x_rows`. The result is
+    that of the x sweep followed by the y sweep, to the bit.
     """
     nx = q.shape[2]
     m = lam + 2.0 * mu
@@ -140,6 +148,8 @@ def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march):
     fa = below
     for j in range(j0, j1):
         if j < j1 - 1:
+            if interleave_x and j + 1 < j1 - 1:
+                x_rows(q, j + 1, j + 2, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, x_faces)
             fb = march[(j - j0) % 2]
             y_faces(q, j, rho, lam, mu, fb)
         else:
@@ -153,4 +163,3 @@ def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march):
             q[S33, j, i] += a_l * dvp
             q[S12, j, i] += a_s * (fb[2, i] - fa[2, i])
         fa = fb
-

@@ -48,6 +48,7 @@ class ElasticUpdate(Stage):
             self._x_faces = np.zeros((cx, 4, nx + 1))
             self._y_ends = np.zeros((cy + 1, 4, nx))  # bottom side, between chunks, top side
             self._y_march = np.zeros((cy, 2, 4, nx))
+            self._xy_faces = np.zeros((cy, 4, nx + 1))  # x faces of the fused sweep, per chunk
         elif unsplit:
             # one update per step (sweep axis "xy"), on one thread; rings of a few rows of
             # waves, corrections and transverse fluxes
@@ -70,6 +71,15 @@ class ElasticUpdate(Stage):
                          right.traction, bottom.velocity, bottom.traction, top.velocity, top.traction,
                          self.limiter, self.periodic_x, self.periodic_y, xs, ys)
             return
+        if axis == "x ends":
+            # first order, fused: the x sweep of the end rows of each row chunk only (the y
+            # boundary stages read them); the other rows are x-swept within the y march
+            left, right = b.sides["left"], b.sides["right"]
+            for c, (j0, j1) in enumerate(self.y_chunks):
+                for j in sorted({j0, j1 - 1}):
+                    x_rows(b.q, j, j + 1, rho, lam, mu, b.dx, dt, left.velocity, left.traction,
+                           right.velocity, right.traction, self._xy_faces[c])
+            return
         if axis == "x":
             left, right = b.sides["left"], b.sides["right"]
             w_l, t_l, w_r, t_r = left.velocity, left.traction, right.velocity, right.traction
@@ -89,8 +99,12 @@ class ElasticUpdate(Stage):
             y_side_faces(w_b, t_b, w_t, t_t, ends[0], ends[n])
             for c in range(1, n):
                 y_faces(b.q, chunks[c][0] - 1, rho, lam, mu, ends[c])
+            fused = axis == "y after x ends"
+            left, right = b.sides["left"], b.sides["right"]
             threads.run_chunks(y_rows, [(b.q, j0, j1, rho, lam, mu, b.dy, dt, ends[c], ends[c + 1],
-                                         self._y_march[c]) for c, (j0, j1) in enumerate(chunks)])
+                                         self._y_march[c], fused, b.dx, left.velocity, left.traction,
+                                         right.velocity, right.traction, self._xy_faces[c])
+                                        for c, (j0, j1) in enumerate(chunks)])
         else:
             y2_sides(b.q, rho, lam, mu, b.dy, dt, w_b, t_b, w_t, t_t, self.limiter, self.periodic_y,
                      ends[0], ends[n], self._y_ring[0])

@@ -1,0 +1,51 @@
+"""The first-order sweeps fused into one pass give the x sweep followed by the y sweep, to the bit."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from simcontact.kernels import threads
+from simcontact.plan import build_plan
+from simcontact.scenario import load_scenario
+from simcontact.simulation import Simulation
+
+SPLIT = (((("x",), "x"), (("y",), "y")),)  # the x sweep of all rows, the y stages, the y sweep
+
+
+def _run(overrides, sequences=None, steps=80):
+    s = load_scenario("configs/machining.toml", overrides)
+    sim = Simulation(s, build_plan(s))
+    if sequences is not None:
+        sim.sequences = sequences
+    for _ in range(steps):
+        sim.advance(sim.dt_max)
+    return sim
+
+
+@pytest.mark.parametrize("n_threads", [1, 2])
+@pytest.mark.parametrize("cells", ["[400, 100]", "[30, 3]", "[20, 2]"])
+def test_fused_sweeps_equal_x_then_y(monkeypatch, n_threads, cells):
+    """Machining (plasticity, friction, a moving die on the bottom side, symmetry on top) and a
+    two-body strike: every field identical."""
+    monkeypatch.setenv(threads.ENV, str(n_threads))
+    over = [f"bodies.specimen.cells={cells}"]
+    fused, split = _run(over), _run(over, SPLIT)
+    assert np.abs(fused.bodies["specimen"].eps_p).max() > 0 or cells != "[400, 100]"
+    for name in ("q", "u", "eps_p"):
+        assert np.array_equal(getattr(fused.bodies["specimen"], name), getattr(split.bodies["specimen"], name)), name
+
+
+def test_fused_sweeps_two_bodies():
+    def run(seq):
+        s = load_scenario("configs/striker.toml", [])
+        sim = Simulation(s, build_plan(s))
+        if seq is not None:
+            sim.sequences = seq
+        for _ in range(300):
+            sim.advance(sim.dt_max)
+        return sim
+    fused, split = run(None), run(SPLIT)
+    assert fused.sequences != SPLIT
+    for name, b in fused.bodies.items():
+        assert np.array_equal(b.q, split.bodies[name].q), name
