@@ -130,7 +130,8 @@ def test_oblique_indentation_keeps_contact_laws(run_data, friction, order):
 @pytest.mark.parametrize("kind", ["P", "S"])
 def test_oblique_plane_wave_converges_at_second_order(kind, order):
     """Second order (MC limiter; split or unsplit): the same plane wave converges at rate ~2
-    (bound 1.7) with a relative L1 error at 64^2 below 0.7 %."""
+    (measured 1.93-2.03; bound 1.7) with a relative L1 error at 64^2 below 0.7 % (measured
+    0.16-0.28 %)."""
     e = [_plane_wave_error(kind, n, order=order) for n in (32, 64, 128)]
     rates = np.log2(np.array(e[:-1]) / np.array(e[1:]))
     assert e[1] < 0.007
@@ -151,8 +152,9 @@ def test_unsplit_scheme_has_no_splitting_error(kind):
 def test_hertz_plane_strain(run_data, order):
     """A rigid cylinder (R = 50 mm) pressed slowly (5 m/s, << c2) into a steel block on a rigid
     base gives Hertz's plane-strain contact: half-width a = sqrt(4 P R / (pi E*)) and peak
-    pressure p0 = 2 P / (pi a) for the force P the contact carries. Second-order scheme,
-    a/dx = 16: measured +5 % on a (from the pressure's second moment) and -4 % on p0; the
+    pressure p0 = 2 P / (pi a) for the force P the contact carries. Second-order scheme (split /
+    unsplit), a/dx = 16: measured +4.6 / +5.2 % on a (from the pressure's second moment) and
+    -3.4 / -3.7 % on p0; the
     tolerance 8 % covers the stress smearing of the scheme over the slow load and the finite
     block (40 x 20 mm) standing in for a half-space."""
     W, D, R, V = 0.04, 0.02, 0.05, 5.0
