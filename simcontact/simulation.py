@@ -77,7 +77,14 @@ class Simulation:
         self.post: list[Stage] = []
         self.contacts: dict[str, DieContact | BodyContact] = {}
         self.plastic: dict[str, PlasticCorrection] = {}
+        self.displacements: dict[str, Displacement] = {}
         self._build()
+        if scenario.dimension == 2 and scenario.solver.order == 1:
+            # the cell-by-cell post stages run within the first-order march, row by row, while
+            # each row is in cache (ElasticUpdate.take_cell_stages): same results, one pass
+            for sweep in self.sweeps:
+                name = sweep.body.name
+                sweep.take_cell_stages(self.plastic.get(name), self.displacements.get(name))
         # per step: (boundary stages of these axes, then this sweep of every body), in turn.
         # First order: Godunov splitting x, y, in one pass over the state (the x sweep of the
         # rows the y stages read first: ElasticUpdate's "x ends"). Second order: the sweep order
@@ -149,7 +156,9 @@ class Simulation:
                 self.plastic[bname] = stage
                 self.post.append(stage)
             elif e.stage == "displacement":
-                self.post.append(Displacement(e.target, self.bodies[e.target.split(".")[1]]))
+                bname = e.target.split(".")[1]
+                self.displacements[bname] = Displacement(e.target, self.bodies[bname])
+                self.post.append(self.displacements[bname])
             elif e.stage == "coulomb_friction":
                 continue  # realised by the die-contact stage's kernel choice
             else:  # pragma: no cover - the plan only names known stages

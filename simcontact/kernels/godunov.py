@@ -28,6 +28,8 @@ import numpy as np
 from numba import njit
 
 from ..state import S11, S12, S22, S33, V1, V2
+from .diagnostics import displacement_range
+from .plastic import return_range
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -124,7 +126,8 @@ def y_side_faces(w_bottom, t_bottom, w_top, t_top, bottom, top):
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march, interleave_x, dx, w_left, t_left,
-           w_right, t_right, x_faces):
+           w_right, t_right, x_faces, cells, plastic, yield_stress, eps_p, yielding, cell_volume,
+           displacement, u):
     """Advance rows ``j0 .. j1 - 1`` by ``dt`` with the y-direction operator, in place,
     marching up.
 
@@ -138,6 +141,12 @@ def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march, interleave_x, d
     x-swept before (they are what the y boundary stages read); ``dx``, the left / right side
     velocities and tractions and ``x_faces`` (4, nx + 1) as in :func:`x_rows`. The result is
     that of the x sweep followed by the y sweep, to the bit.
+
+    The step's cell-by-cell stages can run in the same march, on each row right after its last
+    update (no later sweep reads it again): ``plastic``, the radial return of
+    :func:`.plastic.return_range` (``yield_stress`` Pa, ``eps_p`` and ``yielding`` (n_cells,),
+    ``cell_volume`` m^3), and ``displacement``, ``u += dt v`` with ``u`` (2, n_cells) m; ``cells``
+    is ``q`` as (NQ, n_cells). Returns the plastic work (J), 0 without ``plastic``.
     """
     nx = q.shape[2]
     m = lam + 2.0 * mu
@@ -145,6 +154,7 @@ def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march, interleave_x, d
     a_p = dt * m / dy
     a_l = dt * lam / dy
     a_s = dt * mu / dy
+    work = 0.0
     fa = below
     for j in range(j0, j1):
         if j < j1 - 1:
@@ -163,3 +173,8 @@ def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march, interleave_x, d
             q[S33, j, i] += a_l * dvp
             q[S12, j, i] += a_s * (fb[2, i] - fa[2, i])
         fa = fb
+        if plastic:
+            work += return_range(cells, j * nx, (j + 1) * nx, mu, yield_stress, eps_p, yielding, cell_volume)
+        if displacement:
+            displacement_range(cells, u, dt, j * nx, (j + 1) * nx)
+    return work

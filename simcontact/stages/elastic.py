@@ -40,6 +40,10 @@ class ElasticUpdate(Stage):
         ny, nx = body.ny, body.nx
         self.limiter = LIMITER_CODES[limiter]
         self.unsplit = unsplit
+        self.plastic = self.displacement = None  # see take_cell_stages
+        self._eps_p = body.eps_p.reshape(-1)
+        self._yielding = body.yielding.reshape(-1)
+        self._u = body.u.reshape(2, -1)
         self.x_chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny))
         # a y chunk needs two rows at least (the second-order ends read the rows on both sides)
         self.y_chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny, min_rows=4))
@@ -60,6 +64,15 @@ class ElasticUpdate(Stage):
             self._x_alpha = np.zeros((cx, 8, nx + 1))
             self._y_ends = np.zeros((cy + 1, 2, 4, nx))
             self._y_ring = np.zeros((cy, 5, 4, nx))
+
+    def take_cell_stages(self, plastic=None, displacement=None) -> None:
+        """Run these post stages of the body (a :class:`.plastic.PlasticCorrection`, a
+        :class:`Displacement`) within the first-order march, row by row, instead of as passes of
+        their own over the state (their ``apply`` then does nothing)."""
+        self.plastic, self.displacement = plastic, displacement
+        for st in (plastic, displacement):
+            if st is not None:
+                st.in_sweep = True
 
     def sweep(self, axis: str, dt: float) -> None:
         b = self.body
@@ -101,10 +114,14 @@ class ElasticUpdate(Stage):
                 y_faces(b.q, chunks[c][0] - 1, rho, lam, mu, ends[c])
             fused = axis == "y after x ends"
             left, right = b.sides["left"], b.sides["right"]
-            threads.run_chunks(y_rows, [(b.q, j0, j1, rho, lam, mu, b.dy, dt, ends[c], ends[c + 1],
-                                         self._y_march[c], fused, b.dx, left.velocity, left.traction,
-                                         right.velocity, right.traction, self._xy_faces[c])
-                                        for c, (j0, j1) in enumerate(chunks)])
+            pl, disp = (self.plastic, self.displacement) if fused else (None, None)
+            works = threads.run_chunks(y_rows, [
+                (b.q, j0, j1, rho, lam, mu, b.dy, dt, ends[c], ends[c + 1], self._y_march[c], fused, b.dx,
+                 left.velocity, left.traction, right.velocity, right.traction, self._xy_faces[c], b.flat,
+                 pl is not None, b.material.yield_stress or 0.0, self._eps_p, self._yielding, b.cell_volume,
+                 disp is not None, self._u) for c, (j0, j1) in enumerate(chunks)])
+            if pl is not None:
+                pl.work["plastic_work"] += sum(works)
         else:
             y2_sides(b.q, rho, lam, mu, b.dy, dt, w_b, t_b, w_t, t_t, self.limiter, self.periodic_y,
                      ends[0], ends[n], self._y_ring[0])
@@ -120,6 +137,7 @@ class Displacement(Stage):
     """``u += dt v`` per cell: the deformed shape for output and for the contact geometry."""
 
     stage = "displacement"
+    in_sweep = False  # done within the first-order march (ElasticUpdate.take_cell_stages)
 
     def __init__(self, target: str, body: GridBody):
         super().__init__(target)
@@ -130,4 +148,6 @@ class Displacement(Stage):
         self._chunks = threads.bounds(n, threads.chunk_count(n, n))
 
     def apply(self, t: float, dt: float) -> None:
+        if self.in_sweep:
+            return
         threads.run_chunks(displacement_range, [(self._q, self._u, dt, k0, k1) for k0, k1 in self._chunks])

@@ -10,6 +10,7 @@ from .base import Stage
 
 class PlasticCorrection(Stage):
     stage = "plastic_correction"
+    in_sweep = False  # done within the first-order march (ElasticUpdate.take_cell_stages)
 
     def __init__(self, target: str, body: GridBody):
         super().__init__(target)
@@ -24,6 +25,8 @@ class PlasticCorrection(Stage):
         self._chunks = threads.bounds(n, threads.chunk_count(n, n))
 
     def apply(self, t: float, dt: float) -> None:
+        if self.in_sweep:
+            return
         v = self.body.cell_volume
         works = threads.run_chunks(return_range, [(self._q, k0, k1, self.mu, self.yield_stress, self._eps_p,
                                                    self._yielding, v) for k0, k1 in self._chunks])

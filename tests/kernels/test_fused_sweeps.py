@@ -1,4 +1,6 @@
-"""The first-order sweeps fused into one pass give the x sweep followed by the y sweep, to the bit."""
+"""The first-order sweeps fused into one pass, with the plastic return and the displacement
+update on each row within the march, give the x sweep, the y sweep, then those stages as passes
+of their own, to the bit."""
 
 from __future__ import annotations
 
@@ -13,11 +15,20 @@ from simcontact.simulation import Simulation
 SPLIT = (((("x",), "x"), (("y",), "y")),)  # the x sweep of all rows, the y stages, the y sweep
 
 
+def _unfuse(sim):
+    """The sweeps and the cell stages one after the other, each over the whole body."""
+    sim.sequences = SPLIT
+    for sweep in sim.sweeps:
+        sweep.plastic = sweep.displacement = None
+    for stage in sim.post:
+        stage.in_sweep = False
+
+
 def _run(overrides, sequences=None, steps=80):
     s = load_scenario("configs/machining.toml", overrides)
     sim = Simulation(s, build_plan(s))
     if sequences is not None:
-        sim.sequences = sequences
+        _unfuse(sim)
     for _ in range(steps):
         sim.advance(sim.dt_max)
     return sim
@@ -31,9 +42,12 @@ def test_fused_sweeps_equal_x_then_y(monkeypatch, n_threads, cells):
     monkeypatch.setenv(threads.ENV, str(n_threads))
     over = [f"bodies.specimen.cells={cells}"]
     fused, split = _run(over), _run(over, SPLIT)
+    assert {st.stage for st in fused.post if st.in_sweep} == {"plastic_correction", "displacement"}
     assert np.abs(fused.bodies["specimen"].eps_p).max() > 0 or cells != "[400, 100]"
-    for name in ("q", "u", "eps_p"):
+    for name in ("q", "u", "eps_p", "yielding"):
         assert np.array_equal(getattr(fused.bodies["specimen"], name), getattr(split.bodies["specimen"], name)), name
+    # the plastic work is summed by rows instead of blocks: equal to round-off
+    assert fused.history_row().plastic_work == pytest.approx(split.history_row().plastic_work, rel=1e-12, abs=1e-30)
 
 
 def test_fused_sweeps_two_bodies():
@@ -41,7 +55,7 @@ def test_fused_sweeps_two_bodies():
         s = load_scenario("configs/striker.toml", [])
         sim = Simulation(s, build_plan(s))
         if seq is not None:
-            sim.sequences = seq
+            _unfuse(sim)
         for _ in range(300):
             sim.advance(sim.dt_max)
         return sim
