@@ -43,6 +43,68 @@ def _phi(limiter, a_up, a):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
+def x2_row(q, j, w_left, t_left, w_right, t_right, z1, z2, k1, k2, limiter, periodic, w, c):
+    """Wave strengths ``w`` and limited correction strengths ``c`` (4, nx + 1) of the x faces of
+    row ``j`` (face f is left of cell f). Side faces: waves from the side's velocity and
+    traction, no correction; ``periodic``: the seam (face 0 = face nx) is an interior face,
+    limited with faces 1 and nx - 1. ``k1, k2`` = ``c (1 - dt/dx c) / 2`` of the P and S waves."""
+    nx = q.shape[2]
+    for f in range(1, nx):
+        dv = q[V1, j, f] - q[V1, j, f - 1]
+        ds = q[S11, j, f] - q[S11, j, f - 1]
+        w[PL, f] = 0.5 * (dv + ds / z1)
+        w[PR, f] = 0.5 * (dv - ds / z1)
+        dv = q[V2, j, f] - q[V2, j, f - 1]
+        ds = q[S12, j, f] - q[S12, j, f - 1]
+        w[SL, f] = 0.5 * (dv + ds / z2)
+        w[SR, f] = 0.5 * (dv - ds / z2)
+    if periodic:
+        dv = q[V1, j, 0] - q[V1, j, nx - 1]
+        ds = q[S11, j, 0] - q[S11, j, nx - 1]
+        w[PL, 0] = 0.5 * (dv + ds / z1)
+        w[PR, 0] = 0.5 * (dv - ds / z1)
+        dv = q[V2, j, 0] - q[V2, j, nx - 1]
+        ds = q[S12, j, 0] - q[S12, j, nx - 1]
+        w[SL, 0] = 0.5 * (dv + ds / z2)
+        w[SR, 0] = 0.5 * (dv - ds / z2)
+        for p in range(4):
+            w[p, nx] = w[p, 0]
+    else:
+        dv = q[V1, j, 0] - w_left[0, j]
+        ds = q[S11, j, 0] + t_left[0, j]
+        w[PL, 0] = 0.0
+        w[PR, 0] = 0.5 * (dv - ds / z1)
+        dv = q[V2, j, 0] - w_left[1, j]
+        ds = q[S12, j, 0] + t_left[1, j]
+        w[SL, 0] = 0.0
+        w[SR, 0] = 0.5 * (dv - ds / z2)
+        dv = w_right[0, j] - q[V1, j, nx - 1]
+        ds = t_right[0, j] - q[S11, j, nx - 1]
+        w[PL, nx] = 0.5 * (dv + ds / z1)
+        w[PR, nx] = 0.0
+        dv = w_right[1, j] - q[V2, j, nx - 1]
+        ds = t_right[1, j] - q[S12, j, nx - 1]
+        w[SL, nx] = 0.5 * (dv + ds / z2)
+        w[SR, nx] = 0.0
+    for f in range(1, nx):
+        c[PL, f] = k1 * _phi(limiter, w[PL, f + 1], w[PL, f]) * w[PL, f]
+        c[PR, f] = k1 * _phi(limiter, w[PR, f - 1], w[PR, f]) * w[PR, f]
+        c[SL, f] = k2 * _phi(limiter, w[SL, f + 1], w[SL, f]) * w[SL, f]
+        c[SR, f] = k2 * _phi(limiter, w[SR, f - 1], w[SR, f]) * w[SR, f]
+    if periodic:
+        c[PL, 0] = k1 * _phi(limiter, w[PL, 1], w[PL, 0]) * w[PL, 0]
+        c[PR, 0] = k1 * _phi(limiter, w[PR, nx - 1], w[PR, 0]) * w[PR, 0]
+        c[SL, 0] = k2 * _phi(limiter, w[SL, 1], w[SL, 0]) * w[SL, 0]
+        c[SR, 0] = k2 * _phi(limiter, w[SR, nx - 1], w[SR, 0]) * w[SR, 0]
+        for p in range(4):
+            c[p, nx] = c[p, 0]
+    else:
+        for p in range(4):
+            c[p, 0] = 0.0
+            c[p, nx] = 0.0
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
 def x2_rows(q, j0, j1, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, limiter, periodic,
             alpha):
     """Second-order x sweep of rows ``j0 .. j1 - 1``, in place.
@@ -65,64 +127,8 @@ def x2_rows(q, j0, j1, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, l
     k2 = 0.5 * c2 * (1.0 - r * c2)
     ratio = lam / m
     for j in range(j0, j1):
-        # ---- wave strengths at faces 0..nx (face f is left of cell f)
-        if periodic:
-            dv = q[V1, j, 0] - q[V1, j, nx - 1]
-            ds = q[S11, j, 0] - q[S11, j, nx - 1]
-            alpha[PL, 0] = 0.5 * (dv + ds / z1)
-            alpha[PR, 0] = 0.5 * (dv - ds / z1)
-            dv = q[V2, j, 0] - q[V2, j, nx - 1]
-            ds = q[S12, j, 0] - q[S12, j, nx - 1]
-            alpha[SL, 0] = 0.5 * (dv + ds / z2)
-            alpha[SR, 0] = 0.5 * (dv - ds / z2)
-        else:
-            dv = q[V1, j, 0] - w_left[0, j]
-            ds = q[S11, j, 0] + t_left[0, j]
-            alpha[PL, 0] = 0.0
-            alpha[PR, 0] = 0.5 * (dv - ds / z1)
-            dv = q[V2, j, 0] - w_left[1, j]
-            ds = q[S12, j, 0] + t_left[1, j]
-            alpha[SL, 0] = 0.0
-            alpha[SR, 0] = 0.5 * (dv - ds / z2)
-        for f in range(1, nx):
-            dv = q[V1, j, f] - q[V1, j, f - 1]
-            ds = q[S11, j, f] - q[S11, j, f - 1]
-            alpha[PL, f] = 0.5 * (dv + ds / z1)
-            alpha[PR, f] = 0.5 * (dv - ds / z1)
-            dv = q[V2, j, f] - q[V2, j, f - 1]
-            ds = q[S12, j, f] - q[S12, j, f - 1]
-            alpha[SL, f] = 0.5 * (dv + ds / z2)
-            alpha[SR, f] = 0.5 * (dv - ds / z2)
-        if periodic:
-            for p in range(4):
-                alpha[p, nx] = alpha[p, 0]
-        else:
-            dv = w_right[0, j] - q[V1, j, nx - 1]
-            ds = t_right[0, j] - q[S11, j, nx - 1]
-            alpha[PL, nx] = 0.5 * (dv + ds / z1)
-            alpha[PR, nx] = 0.0
-            dv = w_right[1, j] - q[V2, j, nx - 1]
-            ds = t_right[1, j] - q[S12, j, nx - 1]
-            alpha[SL, nx] = 0.5 * (dv + ds / z2)
-            alpha[SR, nx] = 0.0
-        # ---- limited correction strengths (rows 4..7); none on boundary faces, the seam's
-        # (face 0 = face nx) limited with faces 1 and nx - 1
-        for f in range(1, nx):
-            alpha[4 + PL, f] = k1 * _phi(limiter, alpha[PL, f + 1], alpha[PL, f]) * alpha[PL, f]
-            alpha[4 + PR, f] = k1 * _phi(limiter, alpha[PR, f - 1], alpha[PR, f]) * alpha[PR, f]
-            alpha[4 + SL, f] = k2 * _phi(limiter, alpha[SL, f + 1], alpha[SL, f]) * alpha[SL, f]
-            alpha[4 + SR, f] = k2 * _phi(limiter, alpha[SR, f - 1], alpha[SR, f]) * alpha[SR, f]
-        if periodic:
-            alpha[4 + PL, 0] = k1 * _phi(limiter, alpha[PL, 1], alpha[PL, 0]) * alpha[PL, 0]
-            alpha[4 + PR, 0] = k1 * _phi(limiter, alpha[PR, nx - 1], alpha[PR, 0]) * alpha[PR, 0]
-            alpha[4 + SL, 0] = k2 * _phi(limiter, alpha[SL, 1], alpha[SL, 0]) * alpha[SL, 0]
-            alpha[4 + SR, 0] = k2 * _phi(limiter, alpha[SR, nx - 1], alpha[SR, 0]) * alpha[SR, 0]
-            for p in range(4, 8):
-                alpha[p, nx] = alpha[p, 0]
-        else:
-            for p in range(4, 8):
-                alpha[p, 0] = 0.0
-                alpha[p, nx] = 0.0
+        x2_row(q, j, w_left, t_left, w_right, t_right, z1, z2, k1, k2, limiter, periodic, alpha[0:4],
+               alpha[4:8])
         # ---- update: fluctuations from faces i (right-going) and i+1 (left-going), corrections
         for i in range(nx):
             f = i + 1
@@ -151,14 +157,24 @@ def x2_rows(q, j0, j1, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, l
 
 # ---------------------------------------------------------------------------------- y sweep
 @njit(cache=True, nogil=True, error_model="numpy")
-def y2_waves(q, f, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, a):
-    """Wave strengths of face row ``f`` (0 .. ny; face row f is below cell row f) into ``a``
-    (4, nx); the side faces take the boundary velocity and traction (2, nx)."""
+def y2_waves(q, g, w_bottom, t_bottom, w_top, t_top, z1, z2, periodic, a):
+    """Wave strengths ``a`` (4, nx) of face row ``g`` (0 .. ny; face row g is below cell row g):
+    P on (v2, s22), S on (v1, s12). Rows 0 and ny are the sides (waves from the boundary
+    velocity and traction, (2, nx)), or with ``periodic`` the seam between rows ny - 1 and 0."""
     ny, nx = q.shape[1], q.shape[2]
-    z1 = np.sqrt(rho * (lam + 2.0 * mu))
-    z2 = np.sqrt(rho * mu)
-    # in y the P wave lives on (v2, s22), the S wave on (v1, s12)
-    if f == 0:
+    if 0 < g < ny or periodic:
+        lo = g - 1 if g > 0 else ny - 1
+        hi = g if g < ny else 0
+        for i in range(nx):
+            dv = q[V2, hi, i] - q[V2, lo, i]
+            ds = q[S22, hi, i] - q[S22, lo, i]
+            a[PL, i] = 0.5 * (dv + ds / z1)
+            a[PR, i] = 0.5 * (dv - ds / z1)
+            dv = q[V1, hi, i] - q[V1, lo, i]
+            ds = q[S12, hi, i] - q[S12, lo, i]
+            a[SL, i] = 0.5 * (dv + ds / z2)
+            a[SR, i] = 0.5 * (dv - ds / z2)
+    elif g == 0:
         for i in range(nx):
             dv = q[V2, 0, i] - w_bottom[1, i]
             ds = q[S22, 0, i] + t_bottom[1, i]
@@ -168,7 +184,7 @@ def y2_waves(q, f, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, a):
             ds = q[S12, 0, i] + t_bottom[0, i]
             a[SL, i] = 0.0
             a[SR, i] = 0.5 * (dv - ds / z2)
-    elif f == ny:
+    else:
         for i in range(nx):
             dv = w_top[1, i] - q[V2, ny - 1, i]
             ds = t_top[1, i] - q[S22, ny - 1, i]
@@ -178,27 +194,12 @@ def y2_waves(q, f, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, a):
             ds = t_top[0, i] - q[S12, ny - 1, i]
             a[SL, i] = 0.5 * (dv + ds / z2)
             a[SR, i] = 0.0
-    else:
-        for i in range(nx):
-            dv = q[V2, f, i] - q[V2, f - 1, i]
-            ds = q[S22, f, i] - q[S22, f - 1, i]
-            a[PL, i] = 0.5 * (dv + ds / z1)
-            a[PR, i] = 0.5 * (dv - ds / z1)
-            dv = q[V1, f, i] - q[V1, f - 1, i]
-            ds = q[S12, f, i] - q[S12, f - 1, i]
-            a[SL, i] = 0.5 * (dv + ds / z2)
-            a[SR, i] = 0.5 * (dv - ds / z2)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def y2_corrections(a_lo, a_mid, a_hi, rho, lam, mu, dy, dt, limiter, c):
-    """Limited correction strengths of the face row whose waves are ``a_mid`` (4, nx), between
-    the face rows below (``a_lo``) and above (``a_hi``), into ``c`` (4, nx)."""
-    c1 = np.sqrt((lam + 2.0 * mu) / rho)
-    c2 = np.sqrt(mu / rho)
-    r = dt / dy
-    k1 = 0.5 * c1 * (1.0 - r * c1)
-    k2 = 0.5 * c2 * (1.0 - r * c2)
+def y2_corrections(a_lo, a_mid, a_hi, k1, k2, limiter, c):
+    """Limited correction strengths ``c`` (4, nx) of the face row with waves ``a_mid``, between
+    the face rows below (``a_lo``) and above (``a_hi``); ``k1, k2`` as in :func:`x2_row`."""
     for i in range(a_mid.shape[1]):
         c[PL, i] = k1 * _phi(limiter, a_hi[PL, i], a_mid[PL, i]) * a_mid[PL, i]
         c[PR, i] = k1 * _phi(limiter, a_lo[PR, i], a_mid[PR, i]) * a_mid[PR, i]
@@ -228,6 +229,17 @@ def _y2_update(q, j, z1, z2, c1, c2, r, ratio, a_lo, a_hi, c_lo, c_hi):
         q[S12, j, i] -= r * (dq_s12 + df_s12)
 
 
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _y_constants(rho, lam, mu, dy, dt):
+    """Impedances ``z1, z2`` and correction factors ``k1, k2`` of the y sweep."""
+    z1 = np.sqrt(rho * (lam + 2.0 * mu))
+    z2 = np.sqrt(rho * mu)
+    c1 = z1 / rho
+    c2 = z2 / rho
+    r = dt / dy
+    return z1, z2, 0.5 * c1 * (1.0 - r * c1), 0.5 * c2 * (1.0 - r * c2)
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def y2_sides(q, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, limiter, periodic, bottom,
              top, ring):
@@ -236,28 +248,18 @@ def y2_sides(q, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, limiter,
     corrections. ``periodic`` (bottom and top glued together): both rows are the seam, an
     interior face row between cell rows ny - 1 and 0, limited with face rows ny - 1 and 1;
     ``ring`` (5, 4, nx) is scratch."""
-    ny, nx = q.shape[1], q.shape[2]
+    ny = q.shape[1]
+    z1, z2, k1, k2 = _y_constants(rho, lam, mu, dy, dt)
     if not periodic:
         bottom[1, :, :] = 0.0
         top[1, :, :] = 0.0
-        y2_waves(q, 0, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, bottom[0])
-        y2_waves(q, ny, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, top[0])
+        y2_waves(q, 0, w_bottom, t_bottom, w_top, t_top, z1, z2, False, bottom[0])
+        y2_waves(q, ny, w_bottom, t_bottom, w_top, t_top, z1, z2, False, top[0])
         return
-    z1 = np.sqrt(rho * (lam + 2.0 * mu))
-    z2 = np.sqrt(rho * mu)
-    a = bottom[0]
-    for i in range(nx):
-        dv = q[V2, 0, i] - q[V2, ny - 1, i]
-        ds = q[S22, 0, i] - q[S22, ny - 1, i]
-        a[PL, i] = 0.5 * (dv + ds / z1)
-        a[PR, i] = 0.5 * (dv - ds / z1)
-        dv = q[V1, 0, i] - q[V1, ny - 1, i]
-        ds = q[S12, 0, i] - q[S12, ny - 1, i]
-        a[SL, i] = 0.5 * (dv + ds / z2)
-        a[SR, i] = 0.5 * (dv - ds / z2)
-    y2_waves(q, ny - 1, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, ring[0])
-    y2_waves(q, 1, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, ring[1])
-    y2_corrections(ring[0], a, ring[1], rho, lam, mu, dy, dt, limiter, bottom[1])
+    y2_waves(q, 0, w_bottom, t_bottom, w_top, t_top, z1, z2, True, bottom[0])
+    y2_waves(q, ny - 1, w_bottom, t_bottom, w_top, t_top, z1, z2, True, ring[0])
+    y2_waves(q, 1, w_bottom, t_bottom, w_top, t_top, z1, z2, True, ring[1])
+    y2_corrections(ring[0], bottom[0], ring[1], k1, k2, limiter, bottom[1])
     top[:, :, :] = bottom
 
 
@@ -267,10 +269,11 @@ def y2_interface(q, f, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, l
     """Waves ``face[0]`` and corrections ``face[1]`` (2, 4, nx) of the interior face row ``f``
     (``0 < f < ny``) from the current state: the end of a range of rows for a thread. ``ring``
     (5, 4, nx) is scratch."""
-    y2_waves(q, f, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, face[0])
-    y2_waves(q, f - 1, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, ring[0])
-    y2_waves(q, f + 1, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, ring[1])
-    y2_corrections(ring[0], face[0], ring[1], rho, lam, mu, dy, dt, limiter, face[1])
+    z1, z2, k1, k2 = _y_constants(rho, lam, mu, dy, dt)
+    y2_waves(q, f, w_bottom, t_bottom, w_top, t_top, z1, z2, False, face[0])
+    y2_waves(q, f - 1, w_bottom, t_bottom, w_top, t_top, z1, z2, False, ring[0])
+    y2_waves(q, f + 1, w_bottom, t_bottom, w_top, t_top, z1, z2, False, ring[1])
+    y2_corrections(ring[0], face[0], ring[1], k1, k2, limiter, face[1])
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -282,15 +285,14 @@ def y2_rows(q, j0, j1, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, l
     ``j0`` and ``j1`` from the state before the sweep (read only); ``ring`` (5, 4, nx) is the
     march's scratch: waves of face row f in ``ring[f % 3]``, corrections in ``ring[3 + f % 2]``.
     """
-    m = lam + 2.0 * mu
-    z1 = np.sqrt(rho * m)
-    z2 = np.sqrt(rho * mu)
+    z1, z2, k1, k2 = _y_constants(rho, lam, mu, dy, dt)
     c1 = z1 / rho
     c2 = z2 / rho
     r = dt / dy
-    ratio = lam / m
+    ratio = lam / (lam + 2.0 * mu)
+    # interior face rows only in the march (the ends come in ``below`` / ``above``)
     if j0 + 1 < j1:
-        y2_waves(q, j0 + 1, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, ring[(j0 + 1) % 3])
+        y2_waves(q, j0 + 1, w_bottom, t_bottom, w_top, t_top, z1, z2, False, ring[(j0 + 1) % 3])
     for j in range(j0, j1):
         a_lo = below[0] if j == j0 else ring[j % 3]
         c_lo = below[1] if j == j0 else ring[3 + j % 2]
@@ -299,10 +301,10 @@ def y2_rows(q, j0, j1, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, l
             c_hi = ring[3 + (j + 1) % 2]
             if j + 2 < j1:
                 a_up = ring[(j + 2) % 3]
-                y2_waves(q, j + 2, rho, lam, mu, w_bottom, t_bottom, w_top, t_top, a_up)
+                y2_waves(q, j + 2, w_bottom, t_bottom, w_top, t_top, z1, z2, False, a_up)
             else:
                 a_up = above[0]
-            y2_corrections(a_lo, a_hi, a_up, rho, lam, mu, dy, dt, limiter, c_hi)
+            y2_corrections(a_lo, a_hi, a_up, k1, k2, limiter, c_hi)
         else:
             a_hi = above[0]
             c_hi = above[1]

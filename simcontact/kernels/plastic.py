@@ -49,6 +49,21 @@ def return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume):
     return work
 
 
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _deviator(q, k):
+    """Stresses of cell ``k``: pressure part ``p``, deviator ``d11, d22, d33`` with ``s11, s22,
+    s33, s12``, and ``|dev s|^2``."""
+    s11 = q[S11, k]
+    s22 = q[S22, k]
+    s33 = q[S33, k]
+    s12 = q[S12, k]
+    p = (s11 + s22 + s33) / 3.0
+    d11 = s11 - p
+    d22 = s22 - p
+    d33 = s33 - p
+    return s11, s22, s33, s12, p, d11, d22, d33, d11 * d11 + d22 * d22 + d33 * d33 + 2.0 * s12 * s12
+
+
 @njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc"})
 def _outside_count(q, k0, k1, limit2):
     """Cells ``k0 .. k1 - 1`` outside the yield surface."""
@@ -56,16 +71,8 @@ def _outside_count(q, k0, k1, limit2):
     if k0 < 0:  # tells LLVM that k >= 0: no negative-index wraparound, the loop vectorises
         return count
     for m in range(k1 - k0):
-        k = k0 + m
-        s11 = q[S11, k]
-        s22 = q[S22, k]
-        s33 = q[S33, k]
-        s12 = q[S12, k]
-        p = (s11 + s22 + s33) / 3.0
-        d11 = s11 - p
-        d22 = s22 - p
-        d33 = s33 - p
-        count += (d11 * d11 + d22 * d22 + d33 * d33 + 2.0 * s12 * s12) > limit2
+        norm2 = _deviator(q, k0 + m)[8]
+        count += norm2 > limit2
     return count
 
 
@@ -79,15 +86,7 @@ def _return_block(q, k0, k1, mu, limit2, eps_p, yielding, cell_volume):
         return work
     for m in range(k1 - k0):
         k = k0 + m
-        s11 = q[S11, k]
-        s22 = q[S22, k]
-        s33 = q[S33, k]
-        s12 = q[S12, k]
-        p = (s11 + s22 + s33) / 3.0
-        d11 = s11 - p
-        d22 = s22 - p
-        d33 = s33 - p
-        norm2 = d11 * d11 + d22 * d22 + d33 * d33 + 2.0 * s12 * s12
+        s11, s22, s33, s12, p, d11, d22, d33, norm2 = _deviator(q, k)
         outside = norm2 > limit2
         norm = np.sqrt(norm2)
         scale = limit / norm

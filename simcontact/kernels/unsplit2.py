@@ -32,70 +32,10 @@ import numpy as np
 from numba import njit
 
 from ..state import S11, S12, S22, S33, V1, V2
-from .godunov2 import PL, PR, SL, SR, _phi
+from .godunov2 import PL, PR, SL, SR, x2_row, y2_corrections, y2_waves
 
 # components of the transverse fluxes: x faces (v1, s11, v2, s12), y faces (v2, s22, v1, s12)
 FN_V, FN_S, FT_V, FT_S = 0, 1, 2, 3
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _x_row(q, j, w_left, t_left, w_right, t_right, z1, z2, k1, k2, limiter, periodic, w, c):
-    """Waves ``w`` and limited correction strengths ``c`` (4, nx + 1) of the x faces of row
-    ``j``: none on the sides; the periodic seam (face 0 = face nx) limited with faces 1, nx - 1."""
-    nx = q.shape[2]
-    for f in range(1, nx):
-        dv = q[V1, j, f] - q[V1, j, f - 1]
-        ds = q[S11, j, f] - q[S11, j, f - 1]
-        w[PL, f] = 0.5 * (dv + ds / z1)
-        w[PR, f] = 0.5 * (dv - ds / z1)
-        dv = q[V2, j, f] - q[V2, j, f - 1]
-        ds = q[S12, j, f] - q[S12, j, f - 1]
-        w[SL, f] = 0.5 * (dv + ds / z2)
-        w[SR, f] = 0.5 * (dv - ds / z2)
-    if periodic:
-        dv = q[V1, j, 0] - q[V1, j, nx - 1]
-        ds = q[S11, j, 0] - q[S11, j, nx - 1]
-        w[PL, 0] = 0.5 * (dv + ds / z1)
-        w[PR, 0] = 0.5 * (dv - ds / z1)
-        dv = q[V2, j, 0] - q[V2, j, nx - 1]
-        ds = q[S12, j, 0] - q[S12, j, nx - 1]
-        w[SL, 0] = 0.5 * (dv + ds / z2)
-        w[SR, 0] = 0.5 * (dv - ds / z2)
-        for p in range(4):
-            w[p, nx] = w[p, 0]
-    else:
-        dv = q[V1, j, 0] - w_left[0, j]
-        ds = q[S11, j, 0] + t_left[0, j]
-        w[PL, 0] = 0.0
-        w[PR, 0] = 0.5 * (dv - ds / z1)
-        dv = q[V2, j, 0] - w_left[1, j]
-        ds = q[S12, j, 0] + t_left[1, j]
-        w[SL, 0] = 0.0
-        w[SR, 0] = 0.5 * (dv - ds / z2)
-        dv = w_right[0, j] - q[V1, j, nx - 1]
-        ds = t_right[0, j] - q[S11, j, nx - 1]
-        w[PL, nx] = 0.5 * (dv + ds / z1)
-        w[PR, nx] = 0.0
-        dv = w_right[1, j] - q[V2, j, nx - 1]
-        ds = t_right[1, j] - q[S12, j, nx - 1]
-        w[SL, nx] = 0.5 * (dv + ds / z2)
-        w[SR, nx] = 0.0
-    for f in range(1, nx):
-        c[PL, f] = k1 * _phi(limiter, w[PL, f + 1], w[PL, f]) * w[PL, f]
-        c[PR, f] = k1 * _phi(limiter, w[PR, f - 1], w[PR, f]) * w[PR, f]
-        c[SL, f] = k2 * _phi(limiter, w[SL, f + 1], w[SL, f]) * w[SL, f]
-        c[SR, f] = k2 * _phi(limiter, w[SR, f - 1], w[SR, f]) * w[SR, f]
-    if periodic:
-        c[PL, 0] = k1 * _phi(limiter, w[PL, 1], w[PL, 0]) * w[PL, 0]
-        c[PR, 0] = k1 * _phi(limiter, w[PR, nx - 1], w[PR, 0]) * w[PR, 0]
-        c[SL, 0] = k2 * _phi(limiter, w[SL, 1], w[SL, 0]) * w[SL, 0]
-        c[SR, 0] = k2 * _phi(limiter, w[SR, nx - 1], w[SR, 0]) * w[SR, 0]
-        for p in range(4):
-            c[p, nx] = c[p, 0]
-    else:
-        for p in range(4):
-            c[p, 0] = 0.0
-            c[p, nx] = 0.0
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -134,55 +74,6 @@ def _x_across(xs, k, z1, z2, c1, c2, ratio, h, up, down, ys, hi, lo):
             g_lo[FN_S, i] += h * z1 * c1 * b
             g_lo[FT_V, i] += h * c2 * g
             g_lo[FT_S, i] += h * z2 * c2 * g
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _y_waves(q, g, w_bottom, t_bottom, w_top, t_top, z1, z2, periodic, a):
-    """Wave strengths ``a`` (4, nx) of face row ``g`` (0 .. ny): P on (v2, s22), S on
-    (v1, s12); rows 0 and ny are the sides, or the seam between rows ny - 1 and 0."""
-    ny, nx = q.shape[1], q.shape[2]
-    if 0 < g < ny or periodic:
-        lo = g - 1 if g > 0 else ny - 1
-        hi = g if g < ny else 0
-        for i in range(nx):
-            dv = q[V2, hi, i] - q[V2, lo, i]
-            ds = q[S22, hi, i] - q[S22, lo, i]
-            a[PL, i] = 0.5 * (dv + ds / z1)
-            a[PR, i] = 0.5 * (dv - ds / z1)
-            dv = q[V1, hi, i] - q[V1, lo, i]
-            ds = q[S12, hi, i] - q[S12, lo, i]
-            a[SL, i] = 0.5 * (dv + ds / z2)
-            a[SR, i] = 0.5 * (dv - ds / z2)
-    elif g == 0:
-        for i in range(nx):
-            dv = q[V2, 0, i] - w_bottom[1, i]
-            ds = q[S22, 0, i] + t_bottom[1, i]
-            a[PL, i] = 0.0
-            a[PR, i] = 0.5 * (dv - ds / z1)
-            dv = q[V1, 0, i] - w_bottom[0, i]
-            ds = q[S12, 0, i] + t_bottom[0, i]
-            a[SL, i] = 0.0
-            a[SR, i] = 0.5 * (dv - ds / z2)
-    else:
-        for i in range(nx):
-            dv = w_top[1, i] - q[V2, ny - 1, i]
-            ds = t_top[1, i] - q[S22, ny - 1, i]
-            a[PL, i] = 0.5 * (dv + ds / z1)
-            a[PR, i] = 0.0
-            dv = w_top[0, i] - q[V1, ny - 1, i]
-            ds = t_top[0, i] - q[S12, ny - 1, i]
-            a[SL, i] = 0.5 * (dv + ds / z2)
-            a[SR, i] = 0.0
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _y_corrections(a_lo, a_mid, a_hi, k1, k2, limiter, c):
-    """Limited correction strengths ``c`` (4, nx) of the face row with waves ``a_mid``."""
-    for i in range(a_mid.shape[1]):
-        c[PL, i] = k1 * _phi(limiter, a_hi[PL, i], a_mid[PL, i]) * a_mid[PL, i]
-        c[PR, i] = k1 * _phi(limiter, a_lo[PR, i], a_mid[PR, i]) * a_mid[PR, i]
-        c[SL, i] = k2 * _phi(limiter, a_hi[SL, i], a_mid[SL, i]) * a_mid[SL, i]
-        c[SR, i] = k2 * _phi(limiter, a_lo[SR, i], a_mid[SR, i]) * a_mid[SR, i]
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -345,16 +236,16 @@ def unsplit_step(q, rho, lam, mu, dx, dy, dt, w_left, t_left, w_right, t_right, 
         return _slot(g, ny, per, GY, GY_SEAM, ZERO, ZERO)
 
     # ---- prologue: y waves of face rows 0 and 1, x data of row 0, the periodic seam
-    _y_waves(q, 0, w_bottom, t_bottom, w_top, t_top, z1, z2, per, ys[WY_0])
-    _y_waves(q, 1, w_bottom, t_bottom, w_top, t_top, z1, z2, per, ys[wy_slot(1)])
+    y2_waves(q, 0, w_bottom, t_bottom, w_top, t_top, z1, z2, per, ys[WY_0])
+    y2_waves(q, 1, w_bottom, t_bottom, w_top, t_top, z1, z2, per, ys[wy_slot(1)])
     if per:
-        _y_waves(q, ny - 1, w_bottom, t_bottom, w_top, t_top, z1, z2, True, ys[TMP])
-        _y_corrections(ys[TMP], ys[WY_0], ys[wy_slot(1)], ky1, ky2, limiter, ys[CY_SEAM])
+        y2_waves(q, ny - 1, w_bottom, t_bottom, w_top, t_top, z1, z2, True, ys[TMP])
+        y2_corrections(ys[TMP], ys[WY_0], ys[wy_slot(1)], ky1, ky2, limiter, ys[CY_SEAM])
         # the up-going part of the top row's x fluctuations crosses the seam into row 0
-        _x_row(q, ny - 1, w_left, t_left, w_right, t_right, z1, z2, kx1, kx2, limiter, periodic_x,
+        x2_row(q, ny - 1, w_left, t_left, w_right, t_right, z1, z2, kx1, kx2, limiter, periodic_x,
                xs[1], xs[3])
         _x_across(xs, 1, z1, z2, c1, c2, ratio, hx, True, False, ys, GY_SEAM, GY_SEAM)
-    _x_row(q, 0, w_left, t_left, w_right, t_right, z1, z2, kx1, kx2, limiter, periodic_x, xs[0], xs[2])
+    x2_row(q, 0, w_left, t_left, w_right, t_right, z1, z2, kx1, kx2, limiter, periodic_x, xs[0], xs[2])
     if 1 < ny:
         ys[gy_slot(1), :, :] = 0.0
     _x_across(xs, 0, z1, z2, c1, c2, ratio, hx, 1 < ny or per, per, ys, gy_slot(1), gy_slot(0))
@@ -362,18 +253,18 @@ def unsplit_step(q, rho, lam, mu, dx, dy, dt, w_left, t_left, w_right, t_right, 
     for j in range(ny):
         if j + 1 < ny:  # x data of row j + 1, its transverse parts into face rows j + 1, j + 2
             k = (j + 1) % 2
-            _x_row(q, j + 1, w_left, t_left, w_right, t_right, z1, z2, kx1, kx2, limiter, periodic_x,
+            x2_row(q, j + 1, w_left, t_left, w_right, t_right, z1, z2, kx1, kx2, limiter, periodic_x,
                    xs[k], xs[2 + k])
             if j + 2 < ny:
                 ys[gy_slot(j + 2), :, :] = 0.0
             # into face row ny: the side (dropped) or the seam (counted in the prologue)
             _x_across(xs, k, z1, z2, c1, c2, ratio, hx, j + 2 < ny, True, ys, gy_slot(j + 2), gy_slot(j + 1))
         if j + 2 < ny:
-            _y_waves(q, j + 2, w_bottom, t_bottom, w_top, t_top, z1, z2, per, ys[wy_slot(j + 2)])
+            y2_waves(q, j + 2, w_bottom, t_bottom, w_top, t_top, z1, z2, per, ys[wy_slot(j + 2)])
         elif j + 2 == ny and not per:
-            _y_waves(q, ny, w_bottom, t_bottom, w_top, t_top, z1, z2, False, ys[WY_N])
+            y2_waves(q, ny, w_bottom, t_bottom, w_top, t_top, z1, z2, False, ys[WY_N])
         if j + 1 < ny:
-            _y_corrections(ys[wy_slot(j)], ys[wy_slot(j + 1)], ys[wy_slot(j + 2)], ky1, ky2, limiter,
+            y2_corrections(ys[wy_slot(j)], ys[wy_slot(j + 1)], ys[wy_slot(j + 2)], ky1, ky2, limiter,
                            ys[cy_slot(j + 1)])
         _y_across(ys, wy_slot(j), wy_slot(j + 1), cy_slot(j), cy_slot(j + 1), z1, z2, c1, c2, ratio, hy,
                   periodic_x, xs)
