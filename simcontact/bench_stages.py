@@ -63,7 +63,12 @@ def main(argv: list[str] | None = None) -> None:
         table.add_row(k, f"{v * 1e3:.3f}", f"{100 * v / step:.1f} %")
     table.add_row("whole step (incl. output)", f"{step * 1e3:.3f}", "100 %")
     table.add_row("one output frame", f"{r['output_per_frame'] * 1e3:.2f}", "")
-    Console().print(table)
+    console = Console()
+    console.print(table)
+    s = load_scenario(args.scenario, [])
+    if s.dimension == 2 and s.solver.order == 1:
+        console.print("first order in 2D: the plastic correction and the displacement run on each row "
+                      "within the sweep march, their time is in elastic_update")
 
 
 if __name__ == "__main__":

@@ -76,6 +76,7 @@ def build_plan(s: Scenario) -> Plan:
     contact_sides = {(c.body, c.side): name for name, c in s.contacts.items()}
     contact_sides.update({(c.other_body, c.other_side): name for name, c in s.contacts.items() if c.is_two_body})
     order = "first-order" if s.solver.order == 1 else f"second-order ({s.solver.limiter} limiter)"
+    in_march = _in_march(s)
     for name, body in s.bodies.items():
         key = f"bodies.{name}"
         if isinstance(body, Layer):
@@ -133,8 +134,13 @@ def build_plan(s: Scenario) -> Plan:
         if mat.yield_stress is not None:
             entries.append(PlanEntry("plastic_correction", f"bodies.{name}",
                                      f"materials.{body.material}.yield_stress = {mat.yield_stress:g} Pa is set: "
-                                     "radial return to von Mises"))
+                                     "radial return to von Mises" + in_march))
     for name in s.bodies:
         entries.append(PlanEntry("displacement", f"bodies.{name}",
-                                 "always: the deformed shape x + u is output and feeds the contact gap"))
+                                 "always: the deformed shape x + u is output and feeds the contact gap" + in_march))
     return Plan(s.name or "scenario", s.dimension, tuple(entries))
+
+
+def _in_march(s: Scenario) -> str:
+    """How the cell-by-cell stages run: in 2D at first order, on each row within the sweep."""
+    return "; on each row within the first-order sweep" if s.dimension == 2 and s.solver.order == 1 else ""
