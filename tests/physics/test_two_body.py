@@ -7,7 +7,7 @@ import pytest
 
 from simcontact.scenario.models import Material
 
-from ..conftest import STEEL
+from ..conftest import SCHEMES, STEEL, scheme
 from ..invariants import assert_contact_laws, assert_energy_bound, assert_finite
 
 ALUMINIUM = {"density": 2700.0, "youngs_modulus": 70e9, "poissons_ratio": 0.33}
@@ -146,7 +146,7 @@ def _blocks(friction, nxb=200, offset=0.0, swap=False, cfl=1.0, order=1):
             "bodies": {"a": {"kind": "block", "material": "m", "width": w, "height": h, "cells": [200, 20]},
                        "b": {"kind": "block", "material": "m", "width": w, "height": h, "cells": [nxb, 20],
                              "origin": [offset, h], "initial_velocity": [5.0, -10.0]}},
-            "contacts": {"c": contact}, "solver": {"cfl": cfl, "order": order}, "output": {"every_steps": 5}}
+            "contacts": {"c": contact}, "solver": {"cfl": cfl, **scheme(order)}, "output": {"every_steps": 5}}
 
 
 def _middle_means(tree):
@@ -159,7 +159,7 @@ def _middle_means(tree):
     return out
 
 
-@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("order", SCHEMES)
 @pytest.mark.parametrize("friction", [0.1, 0.5])
 def test_block_on_block_matches_1d(run_data, friction, order):
     """A block (5, -10) m/s striking a block at rest, uniform over the width: in the middle
