@@ -1,11 +1,15 @@
 """Simulation: bodies + the stages of the plan + the time-step loop.
 
-One step from ``t`` to ``t + dt``::
+One step from ``t`` to ``t + dt`` (``Simulation.sequences``)::
 
-    for axis in (x, y):                     # y only in 2D
-        boundary stages of that axis        # boundary contract: face state -> w, t
-        interior sweep of every body        # Godunov, fluxes from the boundary faces
+    for (axes, sweep) in this step's sequence:
+        boundary stages of those axes       # boundary contract: face state -> w, t
+        that sweep of every body            # Godunov, fluxes from the boundary faces
     post stages                             # plastic correction, displacement
+
+1D: x. 2D first order: x stages, the x sweep of the rows the y stages read, y stages, one march
+doing the rest of x, y and (row by row) the post stages. 2D second order: x then y, and y then x
+on the next step (Strang over step pairs); unsplit: every side's stages, one update.
 """
 
 from __future__ import annotations

@@ -267,8 +267,9 @@ def y2_sides(q, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, limiter,
 def y2_interface(q, f, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, limiter, face,
                  ring):
     """Waves ``face[0]`` and corrections ``face[1]`` (2, 4, nx) of the interior face row ``f``
-    (``0 < f < ny``) from the current state: the end of a range of rows for a thread. ``ring``
-    (5, 4, nx) is scratch."""
+    from the current state: the end of a range of rows for a thread. ``1 < f < ny - 1``, so that
+    the face rows f - 1 and f + 1 its limiter reads are interior too (never a side or a periodic
+    seam). ``ring`` (5, 4, nx) is scratch."""
     z1, z2, k1, k2 = _y_constants(rho, lam, mu, dy, dt)
     y2_waves(q, f, w_bottom, t_bottom, w_top, t_top, z1, z2, False, face[0])
     y2_waves(q, f - 1, w_bottom, t_bottom, w_top, t_top, z1, z2, False, ring[0])

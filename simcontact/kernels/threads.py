@@ -4,7 +4,8 @@ The kernels release the GIL (``nogil=True``) and take a range of rows or cells, 
 an ordinary call of the serial kernel on a Python thread: no ``parallel=True`` code exists, so
 nothing threaded is compiled into numba's cache (numba's cache is not safe when several
 processes compile parallel functions at once — numba issues #4807, #10128; a sweep does exactly
-that). Results are identical for any thread count.
+that). The state is identical for any thread count; sums over chunks (the plastic work) agree
+to round-off. The unsplit second-order update runs on one thread.
 
 ``SIMCONTACT_THREADS`` (default 1) sets the thread count. One thread is the default because the
 project's machine has 2 cores and its usual load is a sweep of runs or a test suite that already

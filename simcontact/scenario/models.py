@@ -321,7 +321,7 @@ class Solver(_Model):
     unsplit: bool = Field(default=False,
                           description="2D, order 2: one unsplit update per step with transverse corrections "
                                       "(corner transport) instead of alternating x, y sweeps: no splitting error, "
-                                      "about 1.8x the time per step")
+                                      "about 1.65x the time per step")
 
     @model_validator(mode="after")
     def _unsplit_is_second_order(self) -> "Solver":

@@ -19,6 +19,7 @@ class ElasticUpdate(Stage):
 
     Large bodies split their rows into one chunk per kernel thread (:mod:`..kernels.threads`);
     the y sweep first computes the face rows between chunks from the state before the sweep.
+    The unsplit update runs on one thread.
     All scratch is allocated here, none in the time loop.
     """
 
@@ -45,7 +46,8 @@ class ElasticUpdate(Stage):
         self._yielding = body.yielding.reshape(-1)
         self._u = body.u.reshape(2, -1)
         self.x_chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny))
-        # a y chunk needs two rows at least (the second-order ends read the rows on both sides)
+        # a y chunk has 4 rows at least: the second-order ends of a chunk read the face rows on
+        # both sides of its first row, which must be interior faces of the body
         self.y_chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny, min_rows=4))
         cx, cy = len(self.x_chunks), len(self.y_chunks)
         if order == 1:
