@@ -62,16 +62,40 @@ def bench_layer(seconds: float) -> list[dict]:
     return rows
 
 
+def _time_interleaved(sims: list[Simulation], seconds: float, batch_seconds: float = 0.05) -> list[float]:
+    """Median seconds per step of each simulation, timed in alternating batches (~50 ms each)
+    so that the machine's drifting load falls on all of them alike."""
+    for sim in sims:
+        sim.advance(sim.dt_max)  # compile / warm caches
+    steps = []
+    for sim in sims:  # steps per batch, from one timed step
+        t0 = time.perf_counter()
+        sim.advance(sim.dt_max)
+        steps.append(max(1, int(batch_seconds / max(time.perf_counter() - t0, 1e-9))))
+    samples: list[list[float]] = [[] for _ in sims]
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds * len(sims) or len(samples[0]) < 3:
+        for sim, k, out in zip(sims, steps, samples):
+            t0 = time.perf_counter()
+            for _ in range(k):
+                sim.advance(sim.dt_max)
+            out.append((time.perf_counter() - t0) / k)
+    return [float(np.median(x)) for x in samples]
+
+
 def bench_block(seconds: float, sizes=(200, 400, 800, 1600)) -> list[dict]:
+    """The 2D plane wave, elastic and elastic–plastic timed interleaved (their ratio is robust to
+    the machine's load; the absolute numbers are not)."""
     rows = []
     for order in (1, 2):
         for n in sizes:
-            for plastic in (False, True):
-                # a yield stress low enough that the wave (50 m/s, ~2.4 GPa) yields everywhere it is strong
-                s = validate(block_scene(n, order, 3e8 if plastic else None), "bench-block")
-                t, steps = _time_steps(Simulation(s, build_plan(s)), seconds)
+            # a yield stress low enough that the wave (50 m/s, ~2.4 GPa) yields everywhere it is strong
+            sims = [Simulation(s, build_plan(s)) for s in
+                    (validate(block_scene(n, order, y), "bench-block") for y in (None, 3e8))]
+            for plastic, t in zip((False, True), _time_interleaved(sims, seconds)):
                 rows.append({"order": order, "cells": f"{n}^2", "n_cells": n * n, "plastic": plastic, "s_per_step": t,
-                             "Mcell_updates_per_s": n * n / t / 1e6, "steps": steps})
+                             "Mcell_updates_per_s": n * n / t / 1e6})
+            del sims
     return rows
 
 

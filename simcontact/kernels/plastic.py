@@ -41,11 +41,16 @@ def return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume):
     limit2 = (2.0 / 3.0) * yield_stress * yield_stress
     work = 0.0
     # blocks of cells: a cheap read-only test first, the return only in blocks where some cell
-    # yields (most of a body stays elastic in a contact problem)
+    # yields (most of a body stays elastic in a contact problem). After a block that yielded the
+    # next one is likely to yield too: it goes straight to the return (exact for every cell),
+    # which saves the test inside a plastic zone.
+    plastic_before = False
     for b0 in range(k0, k1, BLOCK):
         b1 = min(b0 + BLOCK, k1)
-        if _outside_count(q, b0, b1, limit2) > 0:
-            work += _return_block(q, b0, b1, mu, limit2, eps_p, yielding, cell_volume)
+        if plastic_before or _outside_count(q, b0, b1, limit2) > 0:
+            w, n_out = _return_block(q, b0, b1, mu, limit2, eps_p, yielding, cell_volume)
+            work += w
+            plastic_before = n_out > 0
     return work
 
 
@@ -79,11 +84,13 @@ def _outside_count(q, k0, k1, limit2):
 @njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc"})
 def _return_block(q, k0, k1, mu, limit2, eps_p, yielding, cell_volume):
     """The return of cells ``k0 .. k1 - 1``, branch-free: every value computed, the new one
-    stored where the cell yields, the old one elsewhere."""
+    stored where the cell yields, the old one elsewhere. Returns (plastic work J, cells that
+    yielded)."""
     limit = np.sqrt(limit2)
     work = 0.0
+    count = 0
     if k0 < 0:  # tells LLVM that k >= 0: no negative-index wraparound, the loop vectorises
-        return work
+        return work, count
     for m in range(k1 - k0):
         k = k0 + m
         s11, s22, s33, s12, p, d11, d22, d33, norm2 = _deviator(q, k)
@@ -99,4 +106,5 @@ def _return_block(q, k0, k1, mu, limit2, eps_p, yielding, cell_volume):
         eps_p[k] = e + np.sqrt(2.0 / 3.0) * (1.0 - scale) * norm / (2.0 * mu) if outside else e
         yielding[k] = yielding[k] | outside
         work += scale * (1.0 - scale) * norm2 / (2.0 * mu) * cell_volume if outside else 0.0
-    return work
+        count += outside
+    return work, count
