@@ -13,6 +13,15 @@ import typer
 from .cli import app, console, out_console
 
 
+def _write_text(out: Path, text: str) -> None:
+    """Write ``text`` to ``out`` (creating its folder), or fail naming the file."""
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(text, encoding="utf-8")
+    except OSError as err:
+        _fail(f"cannot write {out}: {err.strerror or err}")
+
+
 def _fail(message: str) -> None:
     console.print(f"[bold red]error[/]: {message}", highlight=False, soft_wrap=True)
     raise typer.Exit(2)
@@ -94,11 +103,7 @@ def schema(out: Annotated[Optional[Path], typer.Option("--out", help="write the 
     if out is None:
         typer.echo(text, nl=False)
         return
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(text, encoding="utf-8")
-    except OSError as err:
-        _fail(f"cannot write {out}: {err.strerror or err}")
+    _write_text(out, text)
     console.print(f"[green]wrote[/] {out}", highlight=False, soft_wrap=True)
 
 
@@ -124,9 +129,5 @@ def new(kind: StarterKind,
         return
     if out.exists() and not overwrite:
         _fail(f"{out} already exists; choose another path or pass --overwrite")
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(text, encoding="utf-8")
-    except OSError as err:
-        _fail(f"cannot write {out}: {err.strerror or err}")
+    _write_text(out, text)
     console.print(f"[green]wrote[/] {out}: edit it, then `simcontact validate {out}`", highlight=False, soft_wrap=True)

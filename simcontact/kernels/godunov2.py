@@ -42,6 +42,18 @@ def _phi(limiter, a_up, a):
     return phi if a != 0.0 else 0.0
 
 
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def wave_constants(rho, lam, mu, spacing, dt):
+    """Impedances ``z1, z2`` (Pa s/m) and the correction factors ``k1, k2 = c (1 - dt/h c) / 2``
+    of the P and S waves for cell size ``spacing`` (m) and step ``dt`` (s)."""
+    z1 = np.sqrt(rho * (lam + 2.0 * mu))
+    z2 = np.sqrt(rho * mu)
+    c1 = z1 / rho
+    c2 = z2 / rho
+    r = dt / spacing
+    return z1, z2, 0.5 * c1 * (1.0 - r * c1), 0.5 * c2 * (1.0 - r * c2)
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def x2_row(q, j, w_left, t_left, w_right, t_right, z1, z2, k1, k2, limiter, periodic, w, c):
     """Wave strengths ``w`` and limited correction strengths ``c`` (4, nx + 1) of the x faces of
@@ -117,15 +129,11 @@ def x2_rows(q, j0, j1, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, l
     velocities and tractions are not read. Other arguments as :func:`.godunov.x_rows`.
     """
     nx = q.shape[2]
-    m = lam + 2.0 * mu
-    z1 = np.sqrt(rho * m)
-    z2 = np.sqrt(rho * mu)
+    z1, z2, k1, k2 = wave_constants(rho, lam, mu, dx, dt)
     c1 = z1 / rho
     c2 = z2 / rho
     r = dt / dx
-    k1 = 0.5 * c1 * (1.0 - r * c1)
-    k2 = 0.5 * c2 * (1.0 - r * c2)
-    ratio = lam / m
+    ratio = lam / (lam + 2.0 * mu)
     for j in range(j0, j1):
         x2_row(q, j, w_left, t_left, w_right, t_right, z1, z2, k1, k2, limiter, periodic, alpha[0:4],
                alpha[4:8])
@@ -229,17 +237,6 @@ def _y2_update(q, j, z1, z2, c1, c2, r, ratio, a_lo, a_hi, c_lo, c_hi):
         q[S12, j, i] -= r * (dq_s12 + df_s12)
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _y_constants(rho, lam, mu, dy, dt):
-    """Impedances ``z1, z2`` and correction factors ``k1, k2`` of the y sweep."""
-    z1 = np.sqrt(rho * (lam + 2.0 * mu))
-    z2 = np.sqrt(rho * mu)
-    c1 = z1 / rho
-    c2 = z2 / rho
-    r = dt / dy
-    return z1, z2, 0.5 * c1 * (1.0 - r * c1), 0.5 * c2 * (1.0 - r * c2)
-
-
 @njit(cache=True, nogil=True, error_model="numpy")
 def y2_sides(q, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, limiter, periodic, bottom,
              top, ring):
@@ -249,7 +246,7 @@ def y2_sides(q, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, limiter,
     interior face row between cell rows ny - 1 and 0, limited with face rows ny - 1 and 1;
     ``ring`` (5, 4, nx) is scratch."""
     ny = q.shape[1]
-    z1, z2, k1, k2 = _y_constants(rho, lam, mu, dy, dt)
+    z1, z2, k1, k2 = wave_constants(rho, lam, mu, dy, dt)
     if not periodic:
         bottom[1, :, :] = 0.0
         top[1, :, :] = 0.0
@@ -270,7 +267,7 @@ def y2_interface(q, f, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, l
     from the current state: the end of a range of rows for a thread. ``1 < f < ny - 1``, so that
     the face rows f - 1 and f + 1 its limiter reads are interior too (never a side or a periodic
     seam). ``ring`` (5, 4, nx) is scratch."""
-    z1, z2, k1, k2 = _y_constants(rho, lam, mu, dy, dt)
+    z1, z2, k1, k2 = wave_constants(rho, lam, mu, dy, dt)
     y2_waves(q, f, w_bottom, t_bottom, w_top, t_top, z1, z2, False, face[0])
     y2_waves(q, f - 1, w_bottom, t_bottom, w_top, t_top, z1, z2, False, ring[0])
     y2_waves(q, f + 1, w_bottom, t_bottom, w_top, t_top, z1, z2, False, ring[1])
@@ -286,7 +283,7 @@ def y2_rows(q, j0, j1, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, l
     ``j0`` and ``j1`` from the state before the sweep (read only); ``ring`` (5, 4, nx) is the
     march's scratch: waves of face row f in ``ring[f % 3]``, corrections in ``ring[3 + f % 2]``.
     """
-    z1, z2, k1, k2 = _y_constants(rho, lam, mu, dy, dt)
+    z1, z2, k1, k2 = wave_constants(rho, lam, mu, dy, dt)
     c1 = z1 / rho
     c2 = z2 / rho
     r = dt / dy

@@ -28,8 +28,6 @@ def van_leer(theta):
     return (theta + abs(theta)) / (1.0 + abs(theta))
 
 
-LIMITERS = {"minmod": minmod, "mc": mc, "superbee": superbee, "van_leer": van_leer}
-
 # The sweeps take the limiter as a code, not as a function: numba cannot cache a kernel that
 # receives another compiled function as an argument (it recompiled in every process).
 LIMITER_CODES = {"minmod": 0, "mc": 1, "superbee": 2, "van_leer": 3}

@@ -28,11 +28,10 @@ is in cache. Cell row ``j`` is updated once the x data of rows ``j`` and ``j + 1
 of face rows ``j .. j + 2`` exist, all from state rows not yet updated.
 """
 
-import numpy as np
 from numba import njit
 
 from ..state import S11, S12, S22, S33, V1, V2
-from .godunov2 import PL, PR, SL, SR, x2_row, y2_corrections, y2_waves
+from .godunov2 import PL, PR, SL, SR, wave_constants, x2_row, y2_corrections, y2_waves
 
 # components of the transverse fluxes: x faces (v1, s11, v2, s12), y faces (v2, s22, v1, s12)
 FN_V, FN_S, FT_V, FT_S = 0, 1, 2, 3
@@ -211,16 +210,13 @@ def unsplit_step(q, rho, lam, mu, dx, dy, dt, w_left, t_left, w_right, t_right, 
     ``ys`` (16, 4, nx).
     """
     ny, nx = q.shape[1], q.shape[2]
-    m = lam + 2.0 * mu
-    z1 = np.sqrt(rho * m)
-    z2 = np.sqrt(rho * mu)
+    z1, z2, kx1, kx2 = wave_constants(rho, lam, mu, dx, dt)
+    ky1, ky2 = wave_constants(rho, lam, mu, dy, dt)[2:]
     c1 = z1 / rho
     c2 = z2 / rho
-    ratio = lam / m
+    ratio = lam / (lam + 2.0 * mu)
     rx = dt / dx
     ry = dt / dy
-    kx1, kx2 = 0.5 * c1 * (1.0 - rx * c1), 0.5 * c2 * (1.0 - rx * c2)
-    ky1, ky2 = 0.5 * c1 * (1.0 - ry * c1), 0.5 * c2 * (1.0 - ry * c2)
     hx, hy = 0.5 * rx, 0.5 * ry
     per = periodic_y
     ys[ZERO, :, :] = 0.0

@@ -37,10 +37,8 @@ class ElasticUpdate(Stage):
         self.order = order
         m = body.material
         self.rho, self.lam, self.mu = m.density, m.lam, m.mu
-        self.axes = ("x",) if body.dimension == 1 else ("x", "y")
         ny, nx = body.ny, body.nx
         self.limiter = LIMITER_CODES[limiter]
-        self.unsplit = unsplit
         self.plastic = self.displacement = None  # see take_cell_stages
         self._eps_p = body.eps_p.reshape(-1)
         self._yielding = body.yielding.reshape(-1)
@@ -49,12 +47,11 @@ class ElasticUpdate(Stage):
         # a y chunk has 4 rows at least: the second-order ends of a chunk read the face rows on
         # both sides of its first row, which must be interior faces of the body
         self.y_chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny, min_rows=4))
-        cx, cy = len(self.x_chunks), len(self.y_chunks)
+        cx, cy = len(self.x_chunks), len(self.y_chunks)  # cy <= cx
         if order == 1:
-            self._x_faces = np.zeros((cx, 4, nx + 1))
+            self._x_faces = np.zeros((cx, 4, nx + 1))  # per x chunk, and per y chunk when fused
             self._y_ends = np.zeros((cy + 1, 4, nx))  # bottom side, between chunks, top side
             self._y_march = np.zeros((cy, 2, 4, nx))
-            self._xy_faces = np.zeros((cy, 4, nx + 1))  # x faces of the fused sweep, per chunk
         elif unsplit:
             # one update per step (sweep axis "xy"), on one thread; rings of a few rows of
             # waves, corrections and transverse fluxes
@@ -93,7 +90,7 @@ class ElasticUpdate(Stage):
             for c, (j0, j1) in enumerate(self.y_chunks):
                 for j in sorted({j0, j1 - 1}):
                     x_rows(b.q, j, j + 1, rho, lam, mu, b.dx, dt, left.velocity, left.traction,
-                           right.velocity, right.traction, self._xy_faces[c])
+                           right.velocity, right.traction, self._x_faces[c])
             return
         if axis == "x":
             left, right = b.sides["left"], b.sides["right"]
@@ -119,8 +116,8 @@ class ElasticUpdate(Stage):
             pl, disp = (self.plastic, self.displacement) if fused else (None, None)
             works = threads.run_chunks(y_rows, [
                 (b.q, j0, j1, rho, lam, mu, b.dy, dt, ends[c], ends[c + 1], self._y_march[c], fused, b.dx,
-                 left.velocity, left.traction, right.velocity, right.traction, self._xy_faces[c], b.flat,
-                 pl is not None, b.material.yield_stress or 0.0, self._eps_p, self._yielding, b.cell_volume,
+                 left.velocity, left.traction, right.velocity, right.traction, self._x_faces[c], b.flat,
+                 pl is not None, pl.yield_stress if pl is not None else 0.0, self._eps_p, self._yielding, b.cell_volume,
                  disp is not None, self._u) for c, (j0, j1) in enumerate(chunks)])
             if pl is not None:
                 pl.work["plastic_work"] += sum(works)
