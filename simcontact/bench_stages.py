@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import tempfile
 import time
 from pathlib import Path
@@ -17,20 +18,29 @@ from .scenario import load_scenario
 from .simulation import Simulation
 
 
-def stage_split(path: str, steps: int = 200, overrides: list[str] | None = None) -> dict[str, float]:
+def stage_split(path: str, steps: int | None = None, overrides: list[str] | None = None) -> dict[str, float]:
     """Seconds per step for each stage of ``path``'s plan, and for writing one output frame
-    (``output``, per frame) — the machining scenario's default writes one frame every ~330 steps."""
+    (``output``, per frame) — the machining scenario's default writes one frame every ~330 steps.
+
+    ``steps = None`` times the whole run to the scenario's end time: the stages' costs change
+    as the scene evolves (machining's contact grows from ~15 to ~150 points in contact), so a
+    window at the start would not be the run's split. Also returns ``steps``.
+    """
     s = load_scenario(path, overrides or [])
     sim = Simulation(s, build_plan(s))
     for _ in range(3):  # compile
         sim.advance(sim.dt_max)
     timings: dict[str, float] = {}
+    n = 0
     start = time.perf_counter()
-    for _ in range(steps):
+    n_steps = steps if steps is not None else int(math.ceil((s.end_time - sim.t) / sim.dt_max))
+    for _ in range(max(n_steps, 1)):
         sim.advance(sim.dt_max, timings)
+        n += 1
     total = time.perf_counter() - start
-    out = {k: v / steps for k, v in timings.items()}
-    out["step_total"] = total / steps
+    out = {k: v / n for k, v in timings.items()}
+    out["step_total"] = total / n
+    out["steps"] = n
     with tempfile.TemporaryDirectory() as tmp:
         w = RunWriter(Path(tmp) / "bench.h5", build_layout(sim), {"status": "running"})
         w.write(0.0, frame(sim))
@@ -50,15 +60,15 @@ def main(argv: list[str] | None = None) -> None:
 
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("scenario", nargs="?", default="configs/machining.toml")
-    p.add_argument("--steps", type=int, default=200)
+    p.add_argument("--steps", type=int, default=None, help="time this many steps (default: the whole run)")
     args = p.parse_args(argv)
     r = stage_split(args.scenario, args.steps)
     step = r["step_total"] + r.get("output_per_step", 0.0)
-    table = Table(title=f"{args.scenario}: time per step by stage")
+    table = Table(title=f"{args.scenario}: time per step by stage, mean of {r['steps']} steps")
     for col in ("stage", "ms/step", "share of a step"):
         table.add_column(col, justify="right")
     for k, v in sorted(r.items(), key=lambda kv: -kv[1]):
-        if k in ("step_total", "output_per_frame"):
+        if k in ("step_total", "output_per_frame", "steps"):
             continue
         table.add_row(k, f"{v * 1e3:.3f}", f"{100 * v / step:.1f} %")
     table.add_row("whole step (incl. output)", f"{step * 1e3:.3f}", "100 %")

@@ -69,8 +69,11 @@ def _body_contact_pass(frictional, xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, s
     last face centre along ``axis``) have no partner: open, ``gap`` NaN.
 
     ``master`` and ``slave`` are the sides' constants ``(n1, n2, Z1, Z2, face area)``; ``out``
-    (4, n_m) receives pressure (Pa), shear (Pa), gap (m) and slip velocity (m/s) per master
-    point (numba's inliner takes at most ~30 arguments, hence the packing).
+    (5, n_m) receives pressure (Pa), shear (Pa), gap (m) and slip velocity (m/s) per master
+    point (numba's inliner takes at most ~30 arguments, hence the packing); its row 4 is the
+    overlap the scene starts with (m, <= 0; NaN until the point's first gap, which sets it): the
+    constraint keeps the gap >= that, so that an overlap the validation accepted as touching is
+    not pushed out, which would inject energy.
     ``scratch`` (16, 4) float64, ``work`` (8, 4), ``dual`` (4, n_m) warm-start duals.
     ``frictional`` is a constant of the two kernels below: without friction the branch is
     pruned and only the projection ``P_K`` is compiled.
@@ -81,6 +84,7 @@ def _body_contact_pass(frictional, xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, s
     shear = out[1]
     gap = out[2]
     slip = out[3]
+    overlap0 = out[4]
     A = scratch[0:4, :]
     A_inv = scratch[4:8, :]
     w_bar = scratch[8, :]
@@ -98,6 +102,7 @@ def _body_contact_pass(frictional, xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, s
     impedance_matrix(nm1, nm2, z1m, z2m, A[0:2, 0:2], A_inv[0:2, 0:2])
     impedance_matrix(ns1, ns2, z1s, z2s, A[2:4, 2:4], A_inv[2:4, 2:4])
     alpha = min(z2m, z2s)
+    inv_z1m, inv_z2m, inv_z1s, inv_z2s = 1.0 / z1m, 1.0 / z2m, 1.0 / z1s, 1.0 / z2s
     ns = xs.shape[0]
     lo = (xs[0] if axis == 0 else ys[0]) - half_spacing
     hi = (xs[ns - 1] if axis == 0 else ys[ns - 1]) + half_spacing
@@ -140,17 +145,20 @@ def _body_contact_pass(frictional, xm, ym, v0m, t0m, master, xs, ys, v0s, t0s, s
         py = (1.0 - s) * ys[j] + s * ys[j1]
         d = (px - xm[k]) * nx + (py - ym[k]) * ny
         # free-surface velocities of the master point and of the slave point
-        w_bar[0], w_bar[1] = free_surface_point(v0m[0, k], v0m[1, k], t0m[0, k], t0m[1, k], nm1, nm2, z1m, z2m)
+        w_bar[0], w_bar[1] = free_surface_point(v0m[0, k], v0m[1, k], t0m[0, k], t0m[1, k], nm1, nm2,
+                                                inv_z1m, inv_z2m)
         vs0 = (1.0 - s) * v0s[0, j] + s * v0s[0, j1]
         vs1 = (1.0 - s) * v0s[1, j] + s * v0s[1, j1]
         ts0 = (1.0 - s) * t0s[0, j] + s * t0s[0, j1]
         ts1 = (1.0 - s) * t0s[1, j] + s * t0s[1, j1]
-        w_bar[2], w_bar[3] = free_surface_point(vs0, vs1, ts0, ts1, ns1, ns2, z1s, z2s)
+        w_bar[2], w_bar[3] = free_surface_point(vs0, vs1, ts0, ts1, ns1, ns2, inv_z1s, inv_z2s)
         g[0] = -nx
         g[1] = -ny
         g[2] = nx
         g[3] = ny
-        h = -d / dt
+        if np.isnan(overlap0[k]):
+            overlap0[k] = min(d, 0.0)
+        h = -(d - overlap0[k]) / dt
         tx = -ny
         ty = nx
         if w_bar[0] * g[0] + w_bar[1] * g[1] + w_bar[2] * g[2] + w_bar[3] * g[3] >= h:

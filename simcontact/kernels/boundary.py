@@ -49,10 +49,15 @@ def face_state(q, side, v0, t0):
 
 
 @njit(cache=True, inline="always")
-def free_surface_point(v0x, v0y, t0x, t0y, n1, n2, z1, z2):
-    """``v0 - Z^{-1} t0`` at one point: the velocity a traction-free face takes (m/s)."""
+def free_surface_point(v0x, v0y, t0x, t0y, n1, n2, inv_z1, inv_z2):
+    """``v0 - Z^{-1} t0`` at one point: the velocity a traction-free face takes (m/s).
+
+    Takes the compliances ``1/Z1, 1/Z2`` (m/(Pa s)), computed once per side by the caller: four
+    divisions per point were most of the cost of a contact side's open points.
+    """
     tn = t0x * n1 + t0y * n2
-    return v0x - tn * n1 / z1 - (t0x - tn * n1) / z2, v0y - tn * n2 / z1 - (t0y - tn * n2) / z2
+    return (v0x - tn * n1 * inv_z1 - (t0x - tn * n1) * inv_z2,
+            v0y - tn * n2 * inv_z1 - (t0y - tn * n2) * inv_z2)
 
 
 @njit(cache=True, inline="always")
@@ -72,8 +77,11 @@ def impedance_matrix(n1, n2, z1, z2, A, A_inv):
 @njit(cache=True)
 def free_surface_velocity(v0, t0, n1, n2, z1, z2, w_bar):
     """``w_bar = v0 - Z^{-1} t0``: the velocity the face takes when it is traction-free (m/s)."""
+    inv_z1 = 1.0 / z1
+    inv_z2 = 1.0 / z2
     for k in range(v0.shape[1]):
-        w_bar[0, k], w_bar[1, k] = free_surface_point(v0[0, k], v0[1, k], t0[0, k], t0[1, k], n1, n2, z1, z2)
+        w_bar[0, k], w_bar[1, k] = free_surface_point(v0[0, k], v0[1, k], t0[0, k], t0[1, k], n1, n2,
+                                                      inv_z1, inv_z2)
 
 
 @njit(cache=True)

@@ -33,8 +33,11 @@ class _Side:
         self.t_own = np.zeros((2, n))  # traction from the pass where this side is master
         self.t_other = np.zeros((2, n))  # traction from the pass where it is slave
         self.traction = np.zeros((2, n))
-        self.out = np.zeros((4, n))  # pressure, shear, gap, slip velocity (the kernel's rows)
-        self.pressure, self.shear, self.gap, self.slip = self.out
+        # pressure, shear, gap, slip velocity, initial overlap (the kernel's rows; the last is set
+        # by the first step: NaN until then)
+        self.out = np.zeros((5, n))
+        self.out[4] = np.nan
+        self.pressure, self.shear, self.gap, self.slip, self.overlap0 = self.out
         self.state = np.zeros(n, dtype=np.int8)
         self.iterations = np.zeros(n, dtype=np.int32)
         self.n_hat = np.zeros((2, n))
@@ -79,6 +82,7 @@ class BodyContact(Stage):
         self.unconverged = 0
         self.total_iterations = 0  # Uzawa iterations of both passes, whole run
         self.work = {"friction_work": 0.0}
+        self._first = True
         # what the output layout reads (the points of body a)
         self.n_points = self.a.n
         self.side = self.a.side
@@ -98,6 +102,11 @@ class BodyContact(Stage):
         b.prepare()
         fp_a, fx, fy, it_a, bad_a = self._pass(a, b, a.t_own, b.t_other, dt)
         fp_b, _, _, it_b, bad_b = self._pass(b, a, b.t_own, a.t_other, dt)
+        if self._first:
+            # points that had no partner in the first step started with no overlap
+            for s in (a, b):
+                np.nan_to_num(s.overlap0, copy=False, nan=0.0)
+            self._first = False
         for s in (a, b):
             np.add(s.t_own, s.t_other, out=s.traction)
             s.traction *= 0.5

@@ -7,7 +7,6 @@ import numpy as np
 from ..bodies import GridBody
 from ..contact.die_contact import die_contact_coulomb, die_contact_frictionless
 from ..geometry.rigid_die import RigidDie
-from ..kernels.boundary import face_state
 from ..scenario.models import Solver
 from .base import Stage
 
@@ -37,6 +36,7 @@ class DieContact(Stage):
         self.n_points = n
         self.u_face = np.zeros((2, n))  # displacement of the contact points, m
         self.gap = np.zeros(n)
+        self._overlap0: np.ndarray | None = None  # the gap at t = 0 where negative, m
         self.n_hat = np.zeros((2, n))
         self.v_die = np.zeros((2, n))
         self.pressure = np.zeros(n)
@@ -54,8 +54,6 @@ class DieContact(Stage):
         # without friction the kernel holds the projection P_K only: no Uzawa code at all
         self._kernel = die_contact_frictionless if friction is None else die_contact_coulomb
         self.f = 0.0 if friction is None else friction
-        self._scratch = np.zeros((12, 2))
-        self._work = np.zeros((8, 2))
         self._dual = np.zeros((2, n))
         self.eps = solver.contact_tolerance
         self.tau = 0.0 if solver.uzawa_tau == "auto" else float(solver.uzawa_tau)
@@ -65,22 +63,23 @@ class DieContact(Stage):
 
     def apply(self, t: float, dt: float) -> None:
         s = self.side
-        face_state(self.body.q, s.code, s.face_state_velocity, s.face_state_traction)
         np.add(s.x, self.u_face[0], out=self._x)
         np.add(s.y, self.u_face[1], out=self._y)
         self.die.gaps(self._x, self._y, t, self.gap, self.n_hat, self.v_die)
-        res = self._kernel(s.face_state_velocity, s.face_state_traction, s.normal[0], s.normal[1],
-                               self.z1, self.z2, self.gap, self.n_hat, self.v_die, dt, self.f, self.eps, self.tau,
-                               self.max_outer, self.max_inner, self.diagonal, s.velocity, s.traction,
-                               self.pressure, self.shear, self.slip, self.state, self.iterations, self._dual,
-                               self._scratch, self._work)
-        die_power, friction_power, fx, fy, max_it, unconverged = res
-        self.u_face += dt * s.velocity  # small (one side): the temporary is negligible
+        if self._overlap0 is None:
+            # the first step: an overlap the validation accepted counts as touching (not pushed out)
+            self._overlap0 = np.minimum(self.gap, 0.0)
+        # the kernel reads the face state from q and moves the contact points (u_face += dt w)
+        res = self._kernel(self.body.q, s.code, s.face_state_velocity, s.face_state_traction,
+                           s.normal[0], s.normal[1], self.z1, self.z2, self.gap, self._overlap0, self.n_hat,
+                           self.v_die, dt, self.f, self.eps, self.tau, self.max_outer, self.max_inner,
+                           self.diagonal, s.velocity, s.traction, self.pressure, self.shear, self.slip,
+                           self.state, self.iterations, self._dual, self.u_face)
+        die_power, friction_power, fx, fy, max_it, unconverged, iterations = res
         area = s.face_area
         self.work["external_work"] += die_power * area * dt
         self.work["friction_work"] += friction_power * area * dt
         self.force[0], self.force[1] = fx * area, fy * area
         self.max_iterations = max(self.max_iterations, max_it)
         self.unconverged += unconverged
-        if self.friction is not None:
-            self.total_iterations += int(self.iterations.sum())
+        self.total_iterations += iterations

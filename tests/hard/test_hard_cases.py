@@ -198,3 +198,18 @@ def test_penetration_does_not_grow(run_data):
     g = np.nanmin(tree["contacts/c"].ds.gap.values, axis=1)
     half = g.size // 2
     assert g[half:].min() >= min(g[:half].min(), 0.0) * 1.5 - 1e-15
+
+
+@pytest.mark.parametrize("friction", [0.0, 0.5])
+def test_accepted_initial_overlap_counts_as_touching(run_data, friction):
+    """A wall 5e-5 of a cell inside a layer at rest (validation accepts up to 1e-3 of a cell as
+    touching): nothing moves, no energy appears. Pushing that overlap out in the first step,
+    as the gap term would, gave the resting layer kinetic and strain energy from nowhere."""
+    data = layer_data(cells=2, friction=friction, vn0=0.0, vt0=0.0, thickness=0.015625,
+                      dies={"wall": {"kind": "plane", "position": 0.015625 - 4.5e-7}})
+    res, tree = run_data(data)
+    assert res.status == "completed"
+    h = tree["history"].ds
+    assert np.all(h.kinetic_energy.values == 0.0) and np.all(h.strain_energy.values == 0.0)
+    assert np.all(tree["contacts/impact"].ds.pressure.values == 0.0)
+    _check(tree, {"impact": friction}, gap_tol=1e-3 * 0.015625 / 2)

@@ -62,6 +62,7 @@ def test_random_scenario_fails_clearly_or_runs_physically(tmp_path, data):
         event("refused by validation")
         return
     event("ran")
+    vn, vt = data["bodies"]["b"]["initial_velocity"]
     # about 60 steps whatever the material and grid
     m = s.materials["m"]
     body = s.bodies["b"]
@@ -74,11 +75,13 @@ def test_random_scenario_fails_clearly_or_runs_physically(tmp_path, data):
     assert_finite(tree)
     f = s.contacts["c"].friction
     # The constraint (1.3) is linearised along n_hat at t - dt: exact on a flat die, off by the
-    # curvature over one step on a circle, and near a polygon's vertex (where n_hat jumps from
-    # one flank to the other) off by a few % of a cell (measured 1.5 % for a 53-degree vertex
-    # in a soft block at v/c1 = 2 %); the gap term pulls it back in the next step.
+    # curvature over one step on a circle, and near a polygon's vertex, where n_hat jumps from
+    # one flank to the other, off by up to the point's travel in one step, |v| dt (a 53-degree
+    # vertex in a soft block: 1.5 % of a cell at v/c1 = 2 %; 5.6 % at |v| dt = 5.9 % of a cell,
+    # CFL 1); the gap term pulls it back in the next step.
     corner = s.dies["d"].kind == "polygon"
-    assert_contact_laws(tree, {"c": f}, gap_tol=(5e-2 if corner else 1e-2) * dx)
+    travel = math.hypot(vn, vt) * s.solver.cfl * dx / m.c1
+    assert_contact_laws(tree, {"c": f}, gap_tol=2e-2 * dx + travel if corner else 1e-2 * dx)
     assert_energy_bound(tree, rel_tol=1e-9)
     tree.close()
     assert math.isfinite(res.wall_time_s)

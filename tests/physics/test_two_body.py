@@ -59,6 +59,18 @@ def test_equal_bars_exchange_velocities(run_data, order):
     assert h.c_force_x.values[on].min() < 0  # the force on a points back (-x)
 
 
+def test_accepted_initial_overlap_counts_as_touching(run_data):
+    """Two resting bars overlapping by 5e-6 of a cell (validation accepts 1e-3 as touching):
+    nothing moves. Pushing the overlap out in the first step gave them energy from nowhere."""
+    data = _bars((0.0, 0.0), (0.0, 0.0), cells_a=2, cells_b=2)
+    data["bodies"]["b"]["position"] = 0.01 - 2.5e-8
+    res, tree = run_data(data)
+    assert res.status == "completed"
+    h = tree["history"].ds
+    assert np.all(h.kinetic_energy.values == 0.0) and np.all(h.strain_energy.values == 0.0)
+    assert np.all(tree["contacts/c"].ds.pressure.values == 0.0)
+
+
 def test_unequal_bars_follow_characteristics(run_data):
     """Steel (10 mm, 20 m/s) onto aluminium (25 mm, at rest): during contact the interface
     moves at (Za va + Zb vb)/(Za + Zb) and the pressure is Za Zb (va - vb)/(Za + Zb) (to 1e-9:
