@@ -39,6 +39,9 @@ def return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume):
     Plastic work of this correction, ``sum s : d eps_p * cell_volume`` (J, per unit depth/area).
     """
     limit2 = (2.0 / 3.0) * yield_stress * yield_stress
+    # |dev s| - limit -> plastic strain and work (see _return_block)
+    strain_per_excess = np.sqrt(2.0 / 3.0) / (2.0 * mu)
+    work_per_excess = np.sqrt(limit2) / (2.0 * mu) * cell_volume
     work = 0.0
     # blocks of cells: a cheap read-only test first, the return only in blocks where some cell
     # yields (most of a body stays elastic in a contact problem). After a block that yielded the
@@ -48,7 +51,7 @@ def return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume):
     for b0 in range(k0, k1, BLOCK):
         b1 = min(b0 + BLOCK, k1)
         if plastic_before or _outside_count(q, b0, b1, limit2) > 0:
-            w, n_out = _return_block(q, b0, b1, mu, limit2, eps_p, yielding, cell_volume)
+            w, n_out = _return_block(q, b0, b1, limit2, strain_per_excess, work_per_excess, eps_p, yielding)
             work += w
             plastic_before = n_out > 0
     return work
@@ -62,7 +65,7 @@ def _deviator(q, k):
     s22 = q[S22, k]
     s33 = q[S33, k]
     s12 = q[S12, k]
-    p = (s11 + s22 + s33) / 3.0
+    p = (s11 + s22 + s33) * (1.0 / 3.0)  # no division: a third of the return's cost
     d11 = s11 - p
     d22 = s22 - p
     d33 = s33 - p
@@ -82,10 +85,17 @@ def _outside_count(q, k0, k1, limit2):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc"})
-def _return_block(q, k0, k1, mu, limit2, eps_p, yielding, cell_volume):
+def _return_block(q, k0, k1, limit2, strain_per_excess, work_per_excess, eps_p, yielding):
     """The return of cells ``k0 .. k1 - 1``, branch-free: every value computed, the new one
     stored where the cell yields, the old one elsewhere. Returns (plastic work J, cells that
-    yielded)."""
+    yielded).
+
+    With ``excess = |dev s| - limit`` (Pa) the equivalent plastic strain grows by
+    ``strain_per_excess * excess`` and the work by ``work_per_excess * excess``: the forms
+    ``sqrt(2/3) (1 - scale) |dev s| / (2 mu)`` and ``scale (1 - scale) |dev s|^2 / (2 mu)`` with
+    their divisions taken out of the loop (divisions were most of the return's cost). The caller
+    computes the two factors: under this kernel's ``reassoc`` LLVM would move a division by
+    ``2 mu`` computed here back into the loop."""
     limit = np.sqrt(limit2)
     work = 0.0
     count = 0
@@ -103,8 +113,9 @@ def _return_block(q, k0, k1, mu, limit2, eps_p, yielding, cell_volume):
         q[S12, k] = scale * s12 if outside else s12
         # plastic strain increment (1 - scale) dev / (2 mu); equivalent strain sqrt(2/3)|.|
         e = eps_p[k]
-        eps_p[k] = e + np.sqrt(2.0 / 3.0) * (1.0 - scale) * norm / (2.0 * mu) if outside else e
+        excess = norm - limit
+        eps_p[k] = e + strain_per_excess * excess if outside else e
         yielding[k] = yielding[k] | outside
-        work += scale * (1.0 - scale) * norm2 / (2.0 * mu) * cell_volume if outside else 0.0
+        work += work_per_excess * excess if outside else 0.0
         count += outside
     return work, count

@@ -24,6 +24,25 @@ def _unfuse(sim):
         stage.in_sweep = False
 
 
+def _assert_same_state(fused, split, exact):
+    """To the bit while nothing in the scene has yielded (``exact``); to round-off once it has. The return is written
+    without divisions (they were two thirds of its cost), and where it is compiled into the
+    march LLVM may reassociate its vectorised loop differently from the stand-alone pass: the
+    yielded cells then round differently, and the difference spreads at round-off level."""
+    names = ("q", "u", "eps_p", "yielding")
+    if exact:
+        for name in names:
+            assert np.array_equal(getattr(fused, name), getattr(split, name)), name
+        return
+    assert np.array_equal(fused.yielding, split.yielding)
+    for name in ("q", "u", "eps_p"):
+        a, b = getattr(fused, name), getattr(split, name)
+        # per field (each velocity, stress, displacement component): relative to its own scale
+        a, b = a.reshape(a.shape[0], -1) if a.ndim > 1 else a[None], b.reshape(b.shape[0], -1) if b.ndim > 1 else b[None]
+        scale = np.maximum(np.abs(b).max(axis=1, keepdims=True), 1e-300)
+        assert np.all(np.abs(a - b) <= 1e-11 * scale), name
+
+
 def _run(overrides, sequences=None, steps=80):
     s = load_scenario("configs/machining.toml", overrides)
     sim = Simulation(s, build_plan(s))
@@ -38,14 +57,13 @@ def _run(overrides, sequences=None, steps=80):
 @pytest.mark.parametrize("cells", ["[400, 100]", "[30, 3]", "[20, 2]"])
 def test_fused_sweeps_equal_x_then_y(monkeypatch, n_threads, cells):
     """Machining (plasticity, friction, a moving die on the bottom side, symmetry on top) and a
-    two-body strike: every field identical."""
+    two-body strike: every field the same (see _assert_same_state)."""
     monkeypatch.setenv(threads.ENV, str(n_threads))
     over = [f"bodies.specimen.cells={cells}"]
     fused, split = _run(over), _run(over, SPLIT)
     assert {st.stage for st in fused.post if st.in_sweep} == {"plastic_correction", "displacement"}
     assert np.abs(fused.bodies["specimen"].eps_p).max() > 0 or cells != "[400, 100]"
-    for name in ("q", "u", "eps_p", "yielding"):
-        assert np.array_equal(getattr(fused.bodies["specimen"], name), getattr(split.bodies["specimen"], name)), name
+    _assert_same_state(fused.bodies["specimen"], split.bodies["specimen"], not split.bodies["specimen"].yielding.any())
     # the plastic work is summed by rows instead of blocks: equal to round-off
     assert fused.history_row().plastic_work == pytest.approx(split.history_row().plastic_work, rel=1e-12, abs=1e-30)
 
@@ -61,5 +79,6 @@ def test_fused_sweeps_two_bodies():
         return sim
     fused, split = run(None), run(SPLIT)
     assert fused.sequences != SPLIT
+    exact = not any(b.yielding.any() for b in split.bodies.values())
     for name, b in fused.bodies.items():
-        assert np.array_equal(b.q, split.bodies[name].q), name
+        _assert_same_state(b, split.bodies[name], exact)
