@@ -29,7 +29,7 @@ from numba import njit
 
 from ..state import S11, S12, S22, S33, V1, V2
 from .diagnostics import displacement_range
-from .plastic import return_range
+from .plastic import return_cells
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -144,7 +144,7 @@ def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march, interleave_x, d
 
     The step's cell-by-cell stages can run in the same march, on each row right after its last
     update (no later sweep reads it again): ``plastic``, the radial return of
-    :func:`.plastic.return_range` (``yield_stress`` Pa, ``eps_p`` and ``yielding`` (n_cells,),
+    :func:`.plastic.return_cells` (``yield_stress`` Pa, ``eps_p`` and ``yielding`` (n_cells,),
     ``cell_volume`` m^3), and ``displacement``, ``u += dt v`` with ``u`` (2, n_cells) m; ``cells``
     is ``q`` as (NQ, n_cells). Returns the plastic work (J), 0 without ``plastic``.
     """
@@ -155,6 +155,7 @@ def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march, interleave_x, d
     a_l = dt * lam / dy
     a_s = dt * mu / dy
     work = 0.0
+    row_yielded = False  # the row below yielded: the return goes straight to this row
     fa = below
     for j in range(j0, j1):
         if j < j1 - 1:
@@ -174,7 +175,9 @@ def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march, interleave_x, d
             q[S12, j, i] += a_s * (fb[2, i] - fa[2, i])
         fa = fb
         if plastic:
-            work += return_range(cells, j * nx, (j + 1) * nx, mu, yield_stress, eps_p, yielding, cell_volume)
+            w, row_yielded = return_cells(cells, j * nx, (j + 1) * nx, mu, yield_stress, eps_p, yielding,
+                                          cell_volume, row_yielded)
+            work += w
         if displacement:
             displacement_range(cells, u, dt, j * nx, (j + 1) * nx)
     return work

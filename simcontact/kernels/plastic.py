@@ -38,6 +38,16 @@ def return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume):
     -------
     Plastic work of this correction, ``sum s : d eps_p * cell_volume`` (J, per unit depth/area).
     """
+    return return_cells(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume, False)[0]
+
+
+@njit(cache=True, nogil=True)
+def return_cells(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume, plastic_before):
+    """:func:`return_range` for a caller that goes through the body in ranges (the first-order
+    march, row by row): ``plastic_before`` says that the cells just before ``k0`` yielded, so the
+    first block goes straight to the return. Returns ``(plastic work J, whether the last block
+    yielded)``, the flag to pass with the next range. The results are those of
+    :func:`return_range` whatever the flag: it only decides whether a block is tested first."""
     limit2 = (2.0 / 3.0) * yield_stress * yield_stress
     # |dev s| - limit -> plastic strain and work (see _return_block)
     strain_per_excess = np.sqrt(2.0 / 3.0) / (2.0 * mu)
@@ -47,14 +57,13 @@ def return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, cell_volume):
     # yields (most of a body stays elastic in a contact problem). After a block that yielded the
     # next one is likely to yield too: it goes straight to the return (exact for every cell),
     # which saves the test inside a plastic zone.
-    plastic_before = False
     for b0 in range(k0, k1, BLOCK):
         b1 = min(b0 + BLOCK, k1)
         if plastic_before or _outside_count(q, b0, b1, limit2) > 0:
             w, n_out = _return_block(q, b0, b1, limit2, strain_per_excess, work_per_excess, eps_p, yielding)
             work += w
             plastic_before = n_out > 0
-    return work
+    return work, plastic_before
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
