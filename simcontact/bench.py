@@ -62,11 +62,14 @@ def bench_layer(seconds: float) -> list[dict]:
     return rows
 
 
-def _time_interleaved(sims: list[Simulation], seconds: float, batch_seconds: float = 0.05) -> list[float]:
+def _time_interleaved(sims: list[Simulation], seconds: float, batch_seconds: float = 0.05,
+                      warm_steps: int = 1) -> list[float]:
     """Median seconds per step of each simulation, timed in alternating batches (~50 ms each)
-    so that the machine's drifting load falls on all of them alike."""
+    so that the machine's drifting load falls on all of them alike. ``warm_steps`` untimed steps
+    first (compilation, caches, and a scene's start-up transient)."""
     for sim in sims:
-        sim.advance(sim.dt_max)  # compile / warm caches
+        for _ in range(warm_steps):
+            sim.advance(sim.dt_max)
     steps = []
     for sim in sims:  # steps per batch, from one timed step
         t0 = time.perf_counter()
@@ -84,18 +87,20 @@ def _time_interleaved(sims: list[Simulation], seconds: float, batch_seconds: flo
 
 
 def bench_block(seconds: float, sizes=(200, 400, 800, 1600)) -> list[dict]:
-    """The 2D plane wave, elastic and elastic–plastic timed interleaved (their ratio is robust to
-    the machine's load; the absolute numbers are not)."""
+    """The 2D plane wave, elastic and elastic–plastic, every size of one order timed interleaved
+    (their ratios and the scaling exponent are then robust to the machine's drifting load; the
+    absolute numbers are not). The yield stress is low enough that the wave (50 m/s, ~2.4 GPa)
+    yields in most cells every step: the worst case of the plastic return. The timing starts
+    after 30 steps, past the start where the wave first reaches the yield surface."""
     rows = []
     for order in (1, 2):
-        for n in sizes:
-            # a yield stress low enough that the wave (50 m/s, ~2.4 GPa) yields everywhere it is strong
-            sims = [Simulation(s, build_plan(s)) for s in
-                    (validate(block_scene(n, order, y), "bench-block") for y in (None, 3e8))]
-            for plastic, t in zip((False, True), _time_interleaved(sims, seconds)):
-                rows.append({"order": order, "cells": f"{n}^2", "n_cells": n * n, "plastic": plastic, "s_per_step": t,
-                             "Mcell_updates_per_s": n * n / t / 1e6})
-            del sims
+        cases = [(n, y) for n in sizes for y in (None, 3e8)]
+        sims = [Simulation(s, build_plan(s)) for s in
+                (validate(block_scene(n, order, y), "bench-block") for n, y in cases)]
+        for (n, y), t in zip(cases, _time_interleaved(sims, seconds, warm_steps=30)):
+            rows.append({"order": order, "cells": f"{n}^2", "n_cells": n * n, "plastic": y is not None,
+                         "s_per_step": t, "Mcell_updates_per_s": n * n / t / 1e6})
+        del sims
     return rows
 
 
@@ -127,7 +132,11 @@ def main(argv: list[str] | None = None) -> None:
                   str(c["friction_inner_max"]), f"{c['friction_outer_mean']:.1f}")
     table.add_row("Coulomb, diagonal sequence", f"{c['diagonal_solves_per_s']:,.0f}", f"{c['diagonal_inner_mean']:.1f}",
                   str(c["diagonal_inner_max"]), f"{c['diagonal_outer_mean']:.1f}")
+    table.add_row("Coulomb, one die point (what a die side runs)", f"{c['die_point_solves_per_s']:,.0f}",
+                  f"{c['die_point_inner_mean']:.1f}", "", f"{c['die_point_outer_mean']:.1f}")
     console.print(table)
+    console.print(f"one-point die solver vs general solver: largest difference in w "
+                  f"{c['die_point_max_difference']:.1e} of the velocity scale")
 
     sizes = (200, 400) if args.quick else (200, 400, 800, 1600)
     table = Table(title="2D plane-strain step, periodic plane P wave")

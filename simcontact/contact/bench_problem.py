@@ -14,6 +14,7 @@ import time
 import numba
 import numpy as np
 
+from simcontact.contact.die_point import solve_die_point
 from simcontact.contact.problem import (
     WORK_ROWS,
     solve_frictionless,
@@ -81,6 +82,22 @@ def solve_batch_friction(A, A_inv, alpha, w_bar, g, h, T, w_ref, b, f, eps,
         conv_out[i] = conv
 
 
+@numba.njit(cache=True)
+def solve_batch_die_point(A, A_inv, alpha, w_bar, g, h, w_ref, f, eps, max_outer, max_inner, diagonal,
+                          w_out, outer_out, inner_out, conv_out):
+    """The same problems by the one-point die solver (``n_hat = -g``, automatic tau, cold start)."""
+    for i in range(w_bar.shape[0]):
+        w0, w1, _, _, o, k, conv = solve_die_point(
+            A[i, 0, 0], A[i, 0, 1], A[i, 1, 1], A_inv[i, 0, 0], A_inv[i, 0, 1], A_inv[i, 1, 1], alpha[i],
+            w_bar[i, 0], w_bar[i, 1], -g[i, 0], -g[i, 1], h[i], w_ref[i, 0], w_ref[i, 1], f[i], eps[i], 0.0,
+            max_outer, max_inner, diagonal, 0.0)
+        w_out[i, 0] = w0
+        w_out[i, 1] = w1
+        outer_out[i] = o
+        inner_out[i] = k
+        conv_out[i] = conv
+
+
 def _time(fn, *args):
     t0 = time.perf_counter()
     fn(*args)
@@ -104,8 +121,11 @@ def bench_contact_solver(n=20000, seed=0):
         frictional variants (prefixes ``friction_`` and ``diagonal_``):
         ``solves_per_s``, ``inner_mean``, ``inner_median``, ``inner_max``,
         ``outer_mean``, ``outer_max``, ``converged_fraction``; and
-        ``contact_fraction`` (share of problems with an active constraint).
-        The frictionless path has no inner iterations by construction.
+        ``contact_fraction`` (share of problems with an active constraint);
+        ``die_point_solves_per_s``, ``die_point_inner_mean``, ``die_point_outer_mean`` of the
+        one-point die solver on the same problems, and ``die_point_max_difference``, its
+        largest distance from the general solver's ``w`` relative to each problem's velocity
+        scale. The frictionless path has no inner iterations by construction.
     """
     P = random_die_problems(n, seed)
     w = np.zeros((n, 2))
@@ -131,6 +151,12 @@ def bench_contact_solver(n=20000, seed=0):
         fn, *args = friction(diag, warm)
         fn(*args)
 
+    w_point = np.zeros((n, 2))
+    point = (solve_batch_die_point, P["A"], P["A_inv"], P["alpha"], P["w_bar"], P["g"], P["h"], P["w_ref"],
+             P["f"], P["eps"], max_outer, max_inner, False, w_point, outer.copy(), inner.copy(), conv.copy())
+    fn, *args = point
+    fn(*[a[warm] if isinstance(a, np.ndarray) else a for a in args])
+
     out = {"n": n}
     t = _time(*frictionless)
     out["frictionless_solves_per_s"] = n / t
@@ -144,6 +170,15 @@ def bench_contact_solver(n=20000, seed=0):
         out[f"{name}_outer_mean"] = float(outer.mean())
         out[f"{name}_outer_max"] = int(outer.max())
         out[f"{name}_converged_fraction"] = float(conv.mean())
+        if name == "friction":
+            w_general = w.copy()
+    # the rigid-die points' own solver (solve_die_point): the same iterates, in scalars
+    t = _time(*point)
+    out["die_point_solves_per_s"] = n / t
+    out["die_point_inner_mean"] = float(point[-2].mean())
+    out["die_point_outer_mean"] = float(point[-3].mean())
+    scale = np.linalg.norm(P["w_bar"], axis=1) + np.linalg.norm(P["w_ref"], axis=1) + np.abs(P["h"])
+    out["die_point_max_difference"] = float(np.max(np.linalg.norm(w_point - w_general, axis=1) / scale))
     return out
 
 

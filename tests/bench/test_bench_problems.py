@@ -36,3 +36,12 @@ def test_l1_error_is_relative_and_zero_on_the_exact_state():
 def test_scaling_exponent_of_a_power_law():
     cells = [200**2, 400**2, 800**2]
     assert scaling_exponent(cells, [3e-9 * c**1.1 for c in cells]) == pytest.approx(1.1)
+
+
+def test_contact_benchmark_times_the_die_point_solver_on_the_same_problems():
+    from simcontact.contact.bench_problem import bench_contact_solver
+
+    c = bench_contact_solver(n=300)
+    assert c["die_point_max_difference"] < 1e-12
+    assert c["die_point_inner_mean"] == pytest.approx(c["friction_inner_mean"])
+    assert c["die_point_outer_mean"] == pytest.approx(c["friction_outer_mean"])
