@@ -11,7 +11,15 @@ import pytest
 
 from simcontact.contact.die_point import solve_die_point
 
-from .test_problem import EPS_REL, TOL_REL, check_against, die_problem, oracle_fixed_point, random_tilted_die
+from .test_problem import (
+    EPS_REL,
+    OSCILLATING_CASES,
+    TOL_REL,
+    check_against,
+    die_problem,
+    oracle_fixed_point,
+    random_tilted_die,
+)
 
 
 def _solve_point(P, eps, tau=0.0, max_outer=500, max_inner=20000, diagonal=False, lam0=None):
@@ -61,12 +69,7 @@ def test_same_iterates_with_warm_start_given_tau_and_diagonal_sequence():
             _compare(P, tau=0.5 * P.alpha / (P.f * np.linalg.norm(P.b) * P.V))  # < 2 alpha / c
 
 
-@pytest.mark.parametrize("n_face,n_hat,w_bar,V", [
-    ([0.8592330440372727, -0.5115843782157955], [0.9883571699067419, -0.15215158459225975],
-     [3.9620887204410558, 24.041944674556646], [-0.8432072744511574, 3.2097616007255]),
-    ([-0.7703640186048462, -0.6376043278076086], [-0.001643916759175314, -0.9999986487679315],
-     [29.518764884185746, -9.19605677876508], [-1.6472686271963868, -0.008670932790948882]),
-])
+@pytest.mark.parametrize("n_face,n_hat,w_bar,V", OSCILLATING_CASES)
 def test_same_under_relaxation_far_above_the_bound(n_face, n_hat, w_bar, V):
     # f = 5: the two cases where the successive approximation oscillates (test_problem)
     P = die_problem(n_face, n_hat, np.array(w_bar), np.array(V), 0.0, 5.0)

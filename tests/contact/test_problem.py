@@ -575,12 +575,17 @@ def test_friction_above_contraction_bound(f):
     assert n_conv == n_total
 
 
-@pytest.mark.parametrize("n_face,n_hat,w_bar,V", [
+# (n_face, n_hat, w_bar, V) of two die problems where plain successive approximation oscillates
+# with growing amplitude at f = 5
+OSCILLATING_CASES = [
     ([0.8592330440372727, -0.5115843782157955], [0.9883571699067419, -0.15215158459225975],
      [3.9620887204410558, 24.041944674556646], [-0.8432072744511574, 3.2097616007255]),
     ([-0.7703640186048462, -0.6376043278076086], [-0.001643916759175314, -0.9999986487679315],
      [29.518764884185746, -9.19605677876508], [-1.6472686271963868, -0.008670932790948882]),
-])
+]
+
+
+@pytest.mark.parametrize("n_face,n_hat,w_bar,V", OSCILLATING_CASES)
 def test_relaxation_rescues_oscillating_case(n_face, n_hat, w_bar, V):
     # f = 5, ~8x the bound. Plain successive approximation (omega fixed at 1)
     # oscillates with growing amplitude on these two (found by a random search,
