@@ -31,12 +31,10 @@ def stage_split(path: str, steps: int | None = None, overrides: list[str] | None
     for _ in range(3):  # compile
         sim.advance(sim.dt_max)
     timings: dict[str, float] = {}
-    n = 0
+    n = steps if steps is not None else max(int(math.ceil((s.end_time - sim.t) / sim.dt_max)), 1)
     start = time.perf_counter()
-    n_steps = steps if steps is not None else int(math.ceil((s.end_time - sim.t) / sim.dt_max))
-    for _ in range(max(n_steps, 1)):
+    for _ in range(n):
         sim.advance(sim.dt_max, timings)
-        n += 1
     total = time.perf_counter() - start
     out = {k: v / n for k, v in timings.items()}
     out["step_total"] = total / n

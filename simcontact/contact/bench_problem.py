@@ -151,11 +151,15 @@ def bench_contact_solver(n=20000, seed=0):
         fn, *args = friction(diag, warm)
         fn(*args)
 
-    w_point = np.zeros((n, 2))
-    point = (solve_batch_die_point, P["A"], P["A_inv"], P["alpha"], P["w_bar"], P["g"], P["h"], P["w_ref"],
-             P["f"], P["eps"], max_outer, max_inner, False, w_point, outer.copy(), inner.copy(), conv.copy())
-    fn, *args = point
-    fn(*[a[warm] if isinstance(a, np.ndarray) else a for a in args])
+    w_point, outer_point, inner_point = np.zeros((n, 2)), outer.copy(), inner.copy()
+
+    def point(sl=slice(None)):
+        return (solve_batch_die_point, P["A"][sl], P["A_inv"][sl], P["alpha"][sl], P["w_bar"][sl], P["g"][sl],
+                P["h"][sl], P["w_ref"][sl], P["f"][sl], P["eps"][sl], max_outer, max_inner, False, w_point[sl],
+                outer_point[sl], inner_point[sl], conv.copy()[sl])
+
+    fn, *args = point(warm)
+    fn(*args)
 
     out = {"n": n}
     t = _time(*frictionless)
@@ -173,10 +177,10 @@ def bench_contact_solver(n=20000, seed=0):
         if name == "friction":
             w_general = w.copy()
     # the rigid-die points' own solver (solve_die_point): the same iterates, in scalars
-    t = _time(*point)
+    t = _time(*point())
     out["die_point_solves_per_s"] = n / t
-    out["die_point_inner_mean"] = float(point[-2].mean())
-    out["die_point_outer_mean"] = float(point[-3].mean())
+    out["die_point_inner_mean"] = float(inner_point.mean())
+    out["die_point_outer_mean"] = float(outer_point.mean())
     scale = np.linalg.norm(P["w_bar"], axis=1) + np.linalg.norm(P["w_ref"], axis=1) + np.abs(P["h"])
     out["die_point_max_difference"] = float(np.max(np.linalg.norm(w_point - w_general, axis=1) / scale))
     return out

@@ -22,8 +22,8 @@ area by the caller), and the Uzawa iterations of the side.
 
 from numba import njit
 
-from ..kernels.boundary import face_state, free_surface_point
-from .die_point import solve_die_point
+from ..kernels.boundary import face_state, free_surface_point, impedance_entries
+from .die_point import project_die_point, solve_die_point
 from .problem import STATE_OPEN as OPEN
 from .problem import classify_state
 
@@ -42,13 +42,7 @@ def _die_contact_side(frictional, q, side, v0, t0, n1, n2, z1, z2, gap, overlap0
     initial overlap counts as touching and is not pushed out, which would inject energy.
     """
     face_state(q, side, v0, t0)
-    # A = Z1 nn + Z2 (I - nn) of the face normal and its inverse (boundary.impedance_matrix)
-    a00 = z1 * n1 * n1 + z2 * n2 * n2
-    a11 = z1 * n2 * n2 + z2 * n1 * n1
-    a01 = (z1 - z2) * n1 * n2
-    i00 = n1 * n1 / z1 + n2 * n2 / z2
-    i11 = n2 * n2 / z1 + n1 * n1 / z2
-    i01 = (1.0 / z1 - 1.0 / z2) * n1 * n2
+    (a00, a01, a11), (i00, i01, i11) = impedance_entries(n1, n2, z1, z2)
     alpha = min(z1, z2)
     # per point, multiplications by these instead of divisions
     inv_z1 = 1.0 / z1
@@ -92,12 +86,7 @@ def _die_contact_side(frictional, q, side, v0, t0, n1, n2, z1, z2, gap, overlap0
             dual[0, k] = -ny * q_dual
             dual[1, k] = nx * q_dual
         else:
-            # P_K^A(w_bar) with g = -n_hat: w = w_bar + gamma A^{-1} g
-            ag0 = -(i00 * nx + i01 * ny)
-            ag1 = -(i01 * nx + i11 * ny)
-            gamma = (h + wb0 * nx + wb1 * ny) / (-(nx * ag0 + ny * ag1))
-            w0 = wb0 + gamma * ag0
-            w1 = wb1 + gamma * ag1
+            w0, w1 = project_die_point(i00, i01, i11, wb0, wb1, nx, ny, h)[:2]
             inner, ok = 0, True
         w[0, k] = w0
         w[1, k] = w1

@@ -15,6 +15,22 @@ from numba import njit
 from .problem import _NEGLIGIBLE_FRICTION, _OMEGA_MIN, _TAU_FACTOR
 
 
+@njit(cache=True, inline="always")
+def project_die_point(i00, i01, i11, wb0, wb1, nx, ny, h):
+    """``P_K^A(w_bar)`` at one die point (``g = -n_hat``): the frictionless solution.
+
+    Returns ``(w0, w1, gamma, ag0, ag1, inv_gag)``: the projection (m/s), its multiplier (Pa, 0
+    when the constraint is inactive), ``A^{-1} g`` and ``1 / g.A^{-1} g`` (for the caller's
+    further use); ``i..`` is ``A^{-1}``, ``h`` the constraint bound (m/s).
+    """
+    ag0 = -(i00 * nx + i01 * ny)
+    ag1 = -(i01 * nx + i11 * ny)
+    inv_gag = 1.0 / -(nx * ag0 + ny * ag1)
+    gamma = h + wb0 * nx + wb1 * ny  # h - w_bar.g
+    gamma = gamma * inv_gag if gamma > 0.0 else 0.0
+    return wb0 + gamma * ag0, wb1 + gamma * ag1, gamma, ag0, ag1, inv_gag
+
+
 @njit(cache=True)
 def solve_die_point(a00, a01, a11, i00, i01, i11, alpha, wb0, wb1, nx, ny, h, vd0, vd1, f,
                     eps, tau, max_outer, max_inner, diagonal, q):
@@ -35,10 +51,9 @@ def solve_die_point(a00, a01, a11, i00, i01, i11, alpha, wb0, wb1, nx, ny, h, vd
     g1 = -ny
     t0 = -ny
     t1 = nx
-    # A^{-1} g, g.A^{-1} g, A^{-1} tau_hat and the products the iteration reads
-    ag0 = i00 * g0 + i01 * g1
-    ag1 = i01 * g0 + i11 * g1
-    inv_gag = 1.0 / (g0 * ag0 + g1 * ag1)  # 1 / g.A^{-1} g
+    # frictionless start w_hat = P_K^A(w_bar), with A^{-1} g and 1 / g.A^{-1} g
+    wh0, wh1, gamma0, ag0, ag1, inv_gag = project_die_point(i00, i01, i11, wb0, wb1, nx, ny, h)
+    # A^{-1} tau_hat and the products the iteration reads
     at0 = i00 * t0 + i01 * t1
     at1 = i01 * t0 + i11 * t1
     wbg = wb0 * g0 + wb1 * g1
@@ -50,11 +65,6 @@ def solve_die_point(a00, a01, a11, i00, i01, i11, alpha, wb0, wb1, nx, ny, h, vd
     b0 = a00 * nx + a01 * ny
     b1 = a01 * nx + a11 * ny
 
-    # frictionless start w_hat = P_K^A(w_bar)
-    gamma0 = h - wbg
-    gamma0 = gamma0 * inv_gag if gamma0 > 0.0 else 0.0
-    wh0 = wb0 + gamma0 * ag0
-    wh1 = wb1 + gamma0 * ag1
     q = min(1.0, max(-1.0, q))
 
     gamma = gamma0

@@ -61,17 +61,25 @@ def free_surface_point(v0x, v0y, t0x, t0y, n1, n2, inv_z1, inv_z2):
 
 
 @njit(cache=True, inline="always")
+def impedance_entries(n1, n2, z1, z2):
+    """The entries ``(a00, a01, a11)`` of ``A = Z1 nn + Z2 (I - nn)`` (Pa s/m, symmetric) and
+    ``(i00, i01, i11)`` of its inverse (m/(Pa s)), for the unit normal ``(n1, n2)``."""
+    return ((z1 * n1 * n1 + z2 * n2 * n2, (z1 - z2) * n1 * n2, z1 * n2 * n2 + z2 * n1 * n1),
+            (n1 * n1 / z1 + n2 * n2 / z2, (1.0 / z1 - 1.0 / z2) * n1 * n2, n2 * n2 / z1 + n1 * n1 / z2))
+
+
+@njit(cache=True, inline="always")
 def impedance_matrix(n1, n2, z1, z2, A, A_inv):
-    """``A = Z1 nn + Z2 (I - nn)`` (Pa s/m) and its inverse, for the unit normal ``(n1, n2)``,
-    written into the 2 x 2 arrays (or views) ``A`` and ``A_inv``."""
-    A[0, 0] = z1 * n1 * n1 + z2 * n2 * n2
-    A[1, 1] = z1 * n2 * n2 + z2 * n1 * n1
-    A[0, 1] = (z1 - z2) * n1 * n2
-    A[1, 0] = A[0, 1]
-    A_inv[0, 0] = n1 * n1 / z1 + n2 * n2 / z2
-    A_inv[1, 1] = n2 * n2 / z1 + n1 * n1 / z2
-    A_inv[0, 1] = (1.0 / z1 - 1.0 / z2) * n1 * n2
-    A_inv[1, 0] = A_inv[0, 1]
+    """:func:`impedance_entries` written into the 2 x 2 arrays (or views) ``A`` and ``A_inv``."""
+    (a00, a01, a11), (i00, i01, i11) = impedance_entries(n1, n2, z1, z2)
+    A[0, 0] = a00
+    A[0, 1] = a01
+    A[1, 0] = a01
+    A[1, 1] = a11
+    A_inv[0, 0] = i00
+    A_inv[0, 1] = i01
+    A_inv[1, 0] = i01
+    A_inv[1, 1] = i11
 
 
 @njit(cache=True)

@@ -36,7 +36,6 @@ class DieContact(Stage):
         self.n_points = n
         self.u_face = np.zeros((2, n))  # displacement of the contact points, m
         self.gap = np.zeros(n)
-        self._overlap0: np.ndarray | None = None  # the gap at t = 0 where negative, m
         self.n_hat = np.zeros((2, n))
         self.v_die = np.zeros((2, n))
         self.pressure = np.zeros(n)
@@ -55,6 +54,11 @@ class DieContact(Stage):
         self._kernel = die_contact_frictionless if friction is None else die_contact_coulomb
         self.f = 0.0 if friction is None else friction
         self._dual = np.zeros((2, n))
+        # the gap at t = 0 where negative, m: an overlap the validation accepted counts as
+        # touching (the kernel keeps each gap >= this instead of pushing the overlap out)
+        gap0 = np.zeros(n)
+        die.gaps(self.side.x, self.side.y, 0.0, gap0, np.zeros((2, n)), np.zeros((2, n)))
+        self._overlap0 = np.minimum(gap0, 0.0)
         self.eps = solver.contact_tolerance
         self.tau = 0.0 if solver.uzawa_tau == "auto" else float(solver.uzawa_tau)
         self.max_outer = solver.max_outer_iterations
@@ -66,9 +70,6 @@ class DieContact(Stage):
         np.add(s.x, self.u_face[0], out=self._x)
         np.add(s.y, self.u_face[1], out=self._y)
         self.die.gaps(self._x, self._y, t, self.gap, self.n_hat, self.v_die)
-        if self._overlap0 is None:
-            # the first step: an overlap the validation accepted counts as touching (not pushed out)
-            self._overlap0 = np.minimum(self.gap, 0.0)
         # the kernel reads the face state from q and moves the contact points (u_face += dt w)
         res = self._kernel(self.body.q, s.code, s.face_state_velocity, s.face_state_traction,
                            s.normal[0], s.normal[1], self.z1, self.z2, self.gap, self._overlap0, self.n_hat,

@@ -32,8 +32,9 @@ def _solve_point(P, eps, tau=0.0, max_outer=500, max_inner=20000, diagonal=False
     return np.array([w0, w1]), np.array([-ny * q, nx * q]), (outer, inner, conv), gamma
 
 
-def _compare(P, rel=1e-12, **kw):
+def _compare(P, **kw):
     # the same arithmetic in another order: the iterates agree to round-off
+    rel = 1e-12
     eps = EPS_REL * P.V
     w_g, lam_g, counts_g, gamma_g = P.solve(eps=eps, **kw)
     w_p, lam_p, counts_p, gamma_p = _solve_point(P, eps, **kw)
