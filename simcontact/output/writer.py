@@ -14,9 +14,11 @@ Layout (see /work/shared/io-notes.md for the measurements behind each choice):
   and writes the final ``status``.
 
 Within one :meth:`RunWriter.write`, each group's data variables are extended and written
-first and its ``time`` last. A run killed in the middle of a write can thus leave some
-variables one output time longer than ``time``; :func:`open_run` trims every group to its
-shortest time-dependent variable, so a reader never sees a half-written output time.
+first and its ``time`` last, group after group. A run killed in the middle of a write can thus
+leave some variables, or some groups, one output time longer than others (HDF5 may also write
+the metadata of a later group to disk before an earlier one's); every write appends one time to
+every group, so :func:`open_run` trims every group to the output times complete in all of them,
+and a reader never sees a half-written output time.
 """
 
 from __future__ import annotations
@@ -580,9 +582,9 @@ def open_run(path: str | os.PathLike[str], **kwargs: Any) -> xarray.DataTree:
     """Open a run file as an ``xarray.DataTree`` (lazily, engine ``h5netcdf``).
 
     Works on finished runs, on runs still being written and on runs killed mid-write
-    (the file is opened as a SWMR reader). A group whose variables are not all as long as
-    each other (a write cut short) is trimmed to the output times complete in every
-    variable. Extra keyword arguments go to ``xarray.open_datatree``.
+    (the file is opened as a SWMR reader). Every group is trimmed to the output times
+    complete in every variable of every group (a write cut short leaves some one time
+    longer). Extra keyword arguments go to ``xarray.open_datatree``.
     """
     import xarray as xr
 
@@ -595,14 +597,15 @@ def open_run(path: str | os.PathLike[str], **kwargs: Any) -> xarray.DataTree:
     driver_kwds.setdefault("swmr", True)
     tree = xr.open_datatree(p, driver_kwds=driver_kwds, **kwargs)
 
+    complete = min(lengths.values(), default=0)  # every write appends to every group
     to_trim: dict[str, int] = {}
-    for g, n in lengths.items():
+    for g in lengths:
         try:
             node = tree[g]
         except KeyError:
             continue
-        if TIME in node.dims and node.sizes[TIME] > n:
-            to_trim[g] = n
+        if TIME in node.dims and node.sizes[TIME] > complete:
+            to_trim[g] = complete
     if not to_trim:
         return tree
     datasets = {}

@@ -320,6 +320,25 @@ def test_open_run_trims_half_written_time(tmp_path: Path) -> None:
         assert tree.attrs["status"] == "completed"
 
 
+
+def test_open_run_trims_a_group_written_ahead(tmp_path: Path) -> None:
+    """A kill can leave one group (data and time) one output time ahead of another (groups are
+    written one after the other, and HDF5 may write a later group's metadata first): every
+    group is cut to the output times complete in all of them."""
+    path = tmp_path / "ahead.h5"
+    with RunWriter(path, layout_1d(), ROOT_ATTRS) as w:
+        for k in range(3):
+            w.write(0.1 * k, frame_1d(k))
+    with h5py.File(path, "r+") as f:  # the history group got output time 3, the layer did not
+        for name, ds in f["history"].items():
+            if isinstance(ds, h5py.Dataset) and ds.maxshape[0] is None:
+                ds.resize(4, axis=0)
+                ds[3] = 0.3 if name == "time" else ds[2]
+    with open_run(path) as tree:
+        assert tree["history"].sizes["time"] == 3
+        assert tree["bodies/layer"].sizes["time"] == 3
+        np.testing.assert_allclose(tree["history"]["time"].values, [0.0, 0.1, 0.2])
+
 CHILD = textwrap.dedent(
     """
     import sys, numpy as np
