@@ -17,11 +17,19 @@ Stable for ``dt c1 / dx <= 1`` in each sweep (dimensional splitting).
 
 Layout for speed (issue 8): a sweep is two passes per row of faces, first the star states of the
 whole row into a small scratch row (the state only read), then the cell update (each cell read
-and written once). One fused loop that updates a cell next to the reads of its neighbour defeats
-LLVM's vectoriser. The kernels take a range of rows and release the GIL, so that
-:mod:`simcontact.kernels.threads` can run row chunks on several threads (the y sweep's faces
-between chunks are computed first, from the state before the sweep); every face and cell value
-is computed with the same arithmetic either way, so serial and threaded results are identical.
+and written once): a loop that updated a cell next to the reads of its neighbour would carry a
+dependence from one cell to the next and not vectorise. The kernels take a range of rows and
+release the GIL, so that :mod:`simcontact.kernels.threads` can run row chunks on several threads
+(the y sweep's faces between chunks are computed first, from the state before the sweep); every
+face and cell value is computed with the same arithmetic either way, so serial and threaded
+results are identical.
+
+The 2D first-order step is one march up the rows (:func:`y_rows` with ``interleave_x``): row
+j + 1 is x-swept just before the y faces under it are needed. On long rows each row's work is a
+single loop over its cells (:func:`_one_pass_row`: x faces two rows ahead, x update of the next
+row, y faces and y update of this row, displacement), so that the rows ahead stream in from
+memory while the arithmetic runs on the rows in cache; as separate loops, the loops on cached
+rows left the memory idle and time per cell grew ~45 % from 200^2 to 800^2 cells.
 """
 
 import numpy as np
@@ -30,6 +38,12 @@ from numba import njit
 from ..state import S11, S12, S22, S33, V1, V2
 from .diagnostics import displacement_range
 from .plastic import return_cells
+
+# Rows at least this long do the fused march's work for a row in one loop (_one_pass_row): its
+# vectorised loop starts with ~400 runtime alias checks (~350 ns), which shorter rows do not
+# repay (measured on the project's machine: slower up to ~480 cells, 25-30 % faster per cell at 800
+# and 1600).
+ONE_PASS_MIN_CELLS = 512
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -54,39 +68,125 @@ def x_rows(q, j0, j1, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, fa
     a_p = dt * m / dx
     a_l = dt * lam / dx
     a_s = dt * mu / dx
-    f = faces
     for j in range(j0, j1):
-        # left boundary face: t = sigma.n with n = -x, so sigma_xx = -t_x, sigma_xy = -t_y
-        f[0, 0] = w_left[0, j]
-        f[1, 0] = -t_left[0, j]
-        f[2, 0] = w_left[1, j]
-        f[3, 0] = -t_left[1, j]
+        _x_side_faces(j, w_left, t_left, w_right, t_right, faces)
         for i in range(nx - 1):
-            vl = q[V1, j, i]
-            vr = q[V1, j, i + 1]
-            sl = q[S11, j, i]
-            sr = q[S11, j, i + 1]
-            f[0, i + 1] = 0.5 * (vl + vr) + 0.5 * (sr - sl) / z1
-            f[1, i + 1] = 0.5 * (sl + sr) + 0.5 * z1 * (vr - vl)
-            vl = q[V2, j, i]
-            vr = q[V2, j, i + 1]
-            sl = q[S12, j, i]
-            sr = q[S12, j, i + 1]
-            f[2, i + 1] = 0.5 * (vl + vr) + 0.5 * (sr - sl) / z2
-            f[3, i + 1] = 0.5 * (sl + sr) + 0.5 * z2 * (vr - vl)
-        f[0, nx] = w_right[0, j]
-        f[1, nx] = t_right[0, j]
-        f[2, nx] = w_right[1, j]
-        f[3, nx] = t_right[1, j]
+            _x_face(q, j, i, faces, z1, z2)
         for i in range(nx):
-            dvp = f[0, i + 1] - f[0, i]
-            q[V1, j, i] += a_v * (f[1, i + 1] - f[1, i])
-            q[V2, j, i] += a_v * (f[3, i + 1] - f[3, i])
-            q[S11, j, i] += a_p * dvp
-            q[S22, j, i] += a_l * dvp
-            q[S33, j, i] += a_l * dvp
-            q[S12, j, i] += a_s * (f[2, i + 1] - f[2, i])
+            _x_cell(q, j, i, faces, a_v, a_p, a_l, a_s)
 
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _x_side_faces(j, w_left, t_left, w_right, t_right, f):
+    """Faces 0 and nx of row j's x faces ``f`` (4, nx + 1) from the side velocities and
+    tractions: t = sigma.n with n = -x on the left (sigma_xx = -t_x, sigma_xy = -t_y), +x on
+    the right."""
+    nx = f.shape[1] - 1
+    f[0, 0] = w_left[0, j]
+    f[1, 0] = -t_left[0, j]
+    f[2, 0] = w_left[1, j]
+    f[3, 0] = -t_left[1, j]
+    f[0, nx] = w_right[0, j]
+    f[1, nx] = t_right[0, j]
+    f[2, nx] = w_right[1, j]
+    f[3, nx] = t_right[1, j]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _x_face(q, j, i, f, z1, z2):
+    """Star state (v1*, s11*, v2*, s12*) of the x face between cells i and i + 1 of row j into
+    ``f[:, i + 1]``."""
+    vl = q[V1, j, i]
+    vr = q[V1, j, i + 1]
+    sl = q[S11, j, i]
+    sr = q[S11, j, i + 1]
+    f[0, i + 1] = 0.5 * (vl + vr) + 0.5 * (sr - sl) / z1
+    f[1, i + 1] = 0.5 * (sl + sr) + 0.5 * z1 * (vr - vl)
+    vl = q[V2, j, i]
+    vr = q[V2, j, i + 1]
+    sl = q[S12, j, i]
+    sr = q[S12, j, i + 1]
+    f[2, i + 1] = 0.5 * (vl + vr) + 0.5 * (sr - sl) / z2
+    f[3, i + 1] = 0.5 * (sl + sr) + 0.5 * z2 * (vr - vl)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _x_cell(q, j, i, f, a_v, a_p, a_l, a_s):
+    """x update of cell i of row j from its faces ``f[:, i]``, ``f[:, i + 1]``; ``a_*`` are dt/dx
+    times 1/rho, lam + 2 mu, lam and mu."""
+    dvp = f[0, i + 1] - f[0, i]
+    q[V1, j, i] += a_v * (f[1, i + 1] - f[1, i])
+    q[V2, j, i] += a_v * (f[3, i + 1] - f[3, i])
+    q[S11, j, i] += a_p * dvp
+    q[S22, j, i] += a_l * dvp
+    q[S33, j, i] += a_l * dvp
+    q[S12, j, i] += a_s * (f[2, i + 1] - f[2, i])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _xy_cell(q, j, i, xf, yf, z1, z2, xv, xp, xl, xs, yv, yp, yl, ys):
+    """Cell i of two rows: the x update of row j + 1 from its faces ``xf`` (:func:`_x_cell`),
+    the y face between rows j and j + 1 from that result (:func:`y_faces`), and the y update of
+    row j from it and the face below, ``yf[:, i]``, which it then replaces. Returns row j's new
+    velocity (v1, v2). The same arithmetic as the separate passes, so the same bits."""
+    dvp = xf[0, i + 1] - xf[0, i]
+    v1u = q[V1, j + 1, i] + xv * (xf[1, i + 1] - xf[1, i])
+    v2u = q[V2, j + 1, i] + xv * (xf[3, i + 1] - xf[3, i])
+    s11u = q[S11, j + 1, i] + xp * dvp
+    s22u = q[S22, j + 1, i] + xl * dvp
+    q[S33, j + 1, i] += xl * dvp
+    s12u = q[S12, j + 1, i] + xs * (xf[2, i + 1] - xf[2, i])
+    q[V1, j + 1, i] = v1u
+    q[V2, j + 1, i] = v2u
+    q[S11, j + 1, i] = s11u
+    q[S22, j + 1, i] = s22u
+    q[S12, j + 1, i] = s12u
+    vl = q[V2, j, i]
+    sl = q[S22, j, i]
+    b0 = 0.5 * (vl + v2u) + 0.5 * (s22u - sl) / z1
+    b1 = 0.5 * (sl + s22u) + 0.5 * z1 * (v2u - vl)
+    wl = q[V1, j, i]
+    tl = q[S12, j, i]
+    b2 = 0.5 * (wl + v1u) + 0.5 * (s12u - tl) / z2
+    b3 = 0.5 * (tl + s12u) + 0.5 * z2 * (v1u - wl)
+    dvp = b0 - yf[0, i]
+    v2 = vl + yv * (b1 - yf[1, i])
+    v1 = wl + yv * (b3 - yf[3, i])
+    q[V2, j, i] = v2
+    q[V1, j, i] = v1
+    q[S22, j, i] = sl + yp * dvp
+    q[S11, j, i] += yl * dvp
+    q[S33, j, i] += yl * dvp
+    q[S12, j, i] = tl + ys * (b2 - yf[2, i])
+    yf[0, i] = b0
+    yf[1, i] = b1
+    yf[2, i] = b2
+    yf[3, i] = b3
+    return v1, v2
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _one_pass_row(q, j, xc, xn, yf, z1, z2, xv, xp, xl, xs, yv, yp, yl, ys, displacement, u, dt):
+    """One loop over the cells of row j doing: the x faces of row j + 2 (into ``xn``), the x
+    update of row j + 1 (its faces ``xc``), the y faces between rows j and j + 1 and the y
+    update of row j (the face row below in ``yf``, replaced), and with ``displacement`` row j's
+    ``u += dt v`` (``u`` (2, ny, nx) m). The rows ahead then stream in from memory while the
+    rows in cache are computed on, instead of in loops of their own."""
+    nx = q.shape[2]
+    if displacement:
+        for i in range(nx - 1):
+            _x_face(q, j + 2, i, xn, z1, z2)
+            v1, v2 = _xy_cell(q, j, i, xc, yf, z1, z2, xv, xp, xl, xs, yv, yp, yl, ys)
+            u[0, j, i] += dt * v1
+            u[1, j, i] += dt * v2
+    else:
+        for i in range(nx - 1):
+            _x_face(q, j + 2, i, xn, z1, z2)
+            _xy_cell(q, j, i, xc, yf, z1, z2, xv, xp, xl, xs, yv, yp, yl, ys)
+    v1, v2 = _xy_cell(q, j, nx - 1, xc, yf, z1, z2, xv, xp, xl, xs, yv, yp, yl, ys)
+    if displacement:
+        u[0, j, nx - 1] += dt * v1
+        u[1, j, nx - 1] += dt * v2
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def y_faces(q, j, rho, lam, mu, row):
@@ -133,14 +233,16 @@ def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march, interleave_x, d
 
     ``below`` / ``above`` (4, nx) are the faces under row ``j0`` and over row ``j1 - 1``, taken
     from the state before the sweep (a side, or the faces between row chunks: read only);
-    ``march`` (2, 4, nx) is scratch, the two rows of faces of the march used in turn.
+    ``march`` (2, 4, nx) is scratch: the face row under the row being updated, and the next.
 
     ``interleave_x``: the x sweep of the step is done in the same march (one pass over the
     state instead of two, for memory bandwidth): row ``j + 1`` is x-swept just before the faces
     between rows ``j`` and ``j + 1`` are computed. The end rows ``j0`` and ``j1 - 1`` must have been
     x-swept before (they are what the y boundary stages read); ``dx``, the left / right side
-    velocities and tractions and ``x_faces`` (4, nx + 1) as in :func:`x_rows`. The result is
-    that of the x sweep followed by the y sweep, to the bit.
+    velocities and tractions as in :func:`x_rows`, ``x_faces`` (2, 4, nx + 1) scratch (the x
+    faces of two rows). Rows of at least :data:`ONE_PASS_MIN_CELLS` cells do all of a row's work
+    in one loop (:func:`_one_pass_row`). The result is that of the x sweep followed by the y
+    sweep, to the bit.
 
     The step's cell-by-cell stages can run in the same march, on each row right after its last
     update (no later sweep reads it again): ``plastic``, the radial return of
@@ -150,34 +252,62 @@ def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march, interleave_x, d
     """
     nx = q.shape[2]
     m = lam + 2.0 * mu
+    z1 = np.sqrt(rho * m)
+    z2 = np.sqrt(rho * mu)
     a_v = dt / (rho * dy)
     a_p = dt * m / dy
     a_l = dt * lam / dy
     a_s = dt * mu / dy
+    xv = dt / (rho * dx)
+    xp = dt * m / dx
+    xl = dt * lam / dx
+    xs = dt * mu / dx
+    u_rows = u.reshape(2, q.shape[1], nx)
+    one_pass = interleave_x and nx >= ONE_PASS_MIN_CELLS
+    xc = x_faces[0]  # x faces of the next row to x-sweep
+    xn = x_faces[1]  # and of the one after
+    if one_pass and j0 + 1 < j1 - 1:
+        _x_side_faces(j0 + 1, w_left, t_left, w_right, t_right, xc)
+        for i in range(nx - 1):
+            _x_face(q, j0 + 1, i, xc, z1, z2)
     work = 0.0
     row_yielded = False  # the row below yielded: the return goes straight to this row
-    fa = below
+    # the face row under row j: the one-pass rows update it in place, the others alternate
+    # between the two rows of ``march``
+    k = 0
+    if one_pass:
+        march[0, :, :] = below
+        fa = march[0]
+    else:
+        fa = below
     for j in range(j0, j1):
-        if j < j1 - 1:
-            if interleave_x and j + 1 < j1 - 1:
-                x_rows(q, j + 1, j + 2, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, x_faces)
-            fb = march[(j - j0) % 2]
-            y_faces(q, j, rho, lam, mu, fb)
+        if one_pass and j + 2 < j1 - 1:
+            _x_side_faces(j + 2, w_left, t_left, w_right, t_right, xn)
+            _one_pass_row(q, j, xc, xn, fa, z1, z2, xv, xp, xl, xs, a_v, a_p, a_l, a_s, displacement,
+                          u_rows, dt)
+            xc, xn = xn, xc
         else:
-            fb = above
-        for i in range(nx):
-            dvp = fb[0, i] - fa[0, i]
-            q[V2, j, i] += a_v * (fb[1, i] - fa[1, i])
-            q[V1, j, i] += a_v * (fb[3, i] - fa[3, i])
-            q[S22, j, i] += a_p * dvp
-            q[S11, j, i] += a_l * dvp
-            q[S33, j, i] += a_l * dvp
-            q[S12, j, i] += a_s * (fb[2, i] - fa[2, i])
-        fa = fb
+            if j < j1 - 1:
+                if interleave_x and j + 1 < j1 - 1:
+                    x_rows(q, j + 1, j + 2, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, xn)
+                fb = march[1 - k]
+                y_faces(q, j, rho, lam, mu, fb)
+            else:
+                fb = above
+            for i in range(nx):
+                dvp = fb[0, i] - fa[0, i]
+                q[V2, j, i] += a_v * (fb[1, i] - fa[1, i])
+                q[V1, j, i] += a_v * (fb[3, i] - fa[3, i])
+                q[S22, j, i] += a_p * dvp
+                q[S11, j, i] += a_l * dvp
+                q[S33, j, i] += a_l * dvp
+                q[S12, j, i] += a_s * (fb[2, i] - fa[2, i])
+            fa = fb
+            k = 1 - k
+            if displacement:
+                displacement_range(cells, u, dt, j * nx, (j + 1) * nx)
         if plastic:
             w, row_yielded = return_cells(cells, j * nx, (j + 1) * nx, mu, yield_stress, eps_p, yielding,
                                           cell_volume, row_yielded)
             work += w
-        if displacement:
-            displacement_range(cells, u, dt, j * nx, (j + 1) * nx)
     return work

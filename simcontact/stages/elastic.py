@@ -49,7 +49,7 @@ class ElasticUpdate(Stage):
         self.y_chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny, min_rows=4))
         cx, cy = len(self.x_chunks), len(self.y_chunks)  # cy <= cx
         if order == 1:
-            self._x_faces = np.zeros((cx, 4, nx + 1))  # per x chunk, and per y chunk when fused
+            self._x_faces = np.zeros((cx, 2, 4, nx + 1))  # per x chunk, and per y chunk when fused
             self._y_ends = np.zeros((cy + 1, 4, nx))  # bottom side, between chunks, top side
             self._y_march = np.zeros((cy, 2, 4, nx))
         elif unsplit:
@@ -90,14 +90,14 @@ class ElasticUpdate(Stage):
             for c, (j0, j1) in enumerate(self.y_chunks):
                 for j in sorted({j0, j1 - 1}):
                     x_rows(b.q, j, j + 1, rho, lam, mu, b.dx, dt, left.velocity, left.traction,
-                           right.velocity, right.traction, self._x_faces[c])
+                           right.velocity, right.traction, self._x_faces[c, 0])
             return
         if axis == "x":
             left, right = b.sides["left"], b.sides["right"]
             w_l, t_l, w_r, t_r = left.velocity, left.traction, right.velocity, right.traction
             if self.order == 1:
                 threads.run_chunks(x_rows, [(b.q, j0, j1, rho, lam, mu, b.dx, dt, w_l, t_l, w_r, t_r,
-                                             self._x_faces[c]) for c, (j0, j1) in enumerate(self.x_chunks)])
+                                             self._x_faces[c, 0]) for c, (j0, j1) in enumerate(self.x_chunks)])
             else:
                 threads.run_chunks(x2_rows, [(b.q, j0, j1, rho, lam, mu, b.dx, dt, w_l, t_l, w_r, t_r,
                                               self.limiter, self.periodic_x, self._x_alpha[c])

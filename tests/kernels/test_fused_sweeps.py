@@ -54,7 +54,8 @@ def _run(overrides, sequences=None, steps=80):
 
 
 @pytest.mark.parametrize("n_threads", [1, 2])
-@pytest.mark.parametrize("cells", ["[400, 100]", "[30, 3]", "[20, 2]"])
+# [560, 80]: rows long enough for the march's one-pass loop (godunov.ONE_PASS_MIN_CELLS)
+@pytest.mark.parametrize("cells", ["[560, 80]", "[400, 100]", "[30, 3]", "[20, 2]"])
 def test_fused_sweeps_equal_x_then_y(monkeypatch, n_threads, cells):
     """Machining (plasticity, friction, a moving die on the bottom side, symmetry on top) and a
     two-body strike: every field the same (see _assert_same_state)."""
@@ -62,7 +63,7 @@ def test_fused_sweeps_equal_x_then_y(monkeypatch, n_threads, cells):
     over = [f"bodies.specimen.cells={cells}"]
     fused, split = _run(over), _run(over, SPLIT)
     assert {st.stage for st in fused.post if st.in_sweep} == {"plastic_correction", "displacement"}
-    assert np.abs(fused.bodies["specimen"].eps_p).max() > 0 or cells != "[400, 100]"
+    assert np.abs(fused.bodies["specimen"].eps_p).max() > 0 or cells in ("[30, 3]", "[20, 2]")
     _assert_same_state(fused.bodies["specimen"], split.bodies["specimen"], not split.bodies["specimen"].yielding.any())
     # the plastic work is summed by rows instead of blocks: equal to round-off
     assert fused.history_row().plastic_work == pytest.approx(split.history_row().plastic_work, rel=1e-12, abs=1e-30)

@@ -13,10 +13,10 @@ from simcontact.simulation import Simulation
 MACHINING = "configs/machining.toml"
 
 
-def _machining_state(monkeypatch, n_threads: int, order: int, steps: int = 60) -> dict[str, np.ndarray]:
-    """The machining scene (plasticity, friction, a moving circular die) on 400 x 100 cells."""
+def _machining_state(monkeypatch, n_threads: int, order: int, cells: str, steps: int = 60) -> dict[str, np.ndarray]:
+    """The machining scene (plasticity, friction, a moving circular die) on ``cells``."""
     monkeypatch.setenv(threads.ENV, str(n_threads))
-    s = load_scenario(MACHINING, ["bodies.specimen.cells=[400, 100]", f"solver.order={order}"])
+    s = load_scenario(MACHINING, [f"bodies.specimen.cells={cells}", f"solver.order={order}"])
     sim = Simulation(s, build_plan(s))
     for _ in range(steps):
         sim.advance(sim.dt_max)
@@ -26,12 +26,14 @@ def _machining_state(monkeypatch, n_threads: int, order: int, steps: int = 60) -
             "plastic_work": np.array(sim.history_row().plastic_work)}
 
 
+# rows shorter and longer than the first-order march's one-pass loop (godunov.ONE_PASS_MIN_CELLS)
+@pytest.mark.parametrize("cells", ["[400, 100]", "[560, 80]"])
 @pytest.mark.parametrize("order", [1, 2])
-def test_threads_match_one_thread(monkeypatch, order):
-    one = _machining_state(monkeypatch, 1, order)
+def test_threads_match_one_thread(monkeypatch, order, cells):
+    one = _machining_state(monkeypatch, 1, order, cells)
     assert one["eps_p"].max() > 0.0 and np.abs(one["force"]).max() > 0.0  # the scene did yield and touch
     for n in (2, 3):
-        many = _machining_state(monkeypatch, n, order)
+        many = _machining_state(monkeypatch, n, order, cells)
         for key in ("q", "u", "eps_p", "force"):
             assert np.array_equal(many[key], one[key]), (n, key)
         # the plastic work is a sum over chunks: the same up to round-off
