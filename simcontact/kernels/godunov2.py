@@ -23,12 +23,15 @@ small scratch rows. The y sweep marches up a range of rows with a ring of three 
 strengths and two of corrections (no full-grid scratch); the waves and corrections of the face
 rows at the ends of the range come from the state before the sweep, so that ranges can run on
 separate threads (:mod:`simcontact.kernels.threads`) with results identical to one thread's.
+On rows of at least :data:`.godunov.ONE_PASS_MIN_CELLS` cells the march's three loops per row
+are one (:func:`_y2_one_pass_row`), as in the first-order march (5-8 % per step at 1600^2).
 """
 
 import numpy as np
 from numba import njit
 
 from ..state import S11, S12, S22, S33, V1, V2
+from .godunov import ONE_PASS_MIN_CELLS
 from .limiters import limit
 
 # wave index in the strength arrays
@@ -238,6 +241,52 @@ def _y2_update(q, j, z1, z2, c1, c2, r, ratio, a_lo, a_hi, c_lo, c_hi):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
+def _y2_one_pass_row(q, j, z1, z2, k1, k2, c1, c2, r, ratio, limiter, a_lo, a_hi, a_up, c_lo, c_hi):
+    """One loop over the cells of row j: the waves of face row j + 2 (into ``a_up``), the
+    corrections of face row j + 1 (into ``c_hi``, from the waves of face rows j, j + 1, j + 2)
+    and the update of row j (as :func:`_y2_update`): the rows ahead stream in from memory while
+    the rows in cache are computed on."""
+    for i in range(q.shape[2]):
+        dv = q[V2, j + 2, i] - q[V2, j + 1, i]
+        ds = q[S22, j + 2, i] - q[S22, j + 1, i]
+        upl = 0.5 * (dv + ds / z1)
+        upr = 0.5 * (dv - ds / z1)
+        dv = q[V1, j + 2, i] - q[V1, j + 1, i]
+        ds = q[S12, j + 2, i] - q[S12, j + 1, i]
+        usl = 0.5 * (dv + ds / z2)
+        usr = 0.5 * (dv - ds / z2)
+        a_up[PL, i] = upl
+        a_up[PR, i] = upr
+        a_up[SL, i] = usl
+        a_up[SR, i] = usr
+        hpl, hpr, hsl, hsr = a_hi[PL, i], a_hi[PR, i], a_hi[SL, i], a_hi[SR, i]
+        lpl, lpr, lsl, lsr = a_lo[PL, i], a_lo[PR, i], a_lo[SL, i], a_lo[SR, i]
+        cpl = k1 * _phi(limiter, upl, hpl) * hpl
+        cpr = k1 * _phi(limiter, lpr, hpr) * hpr
+        csl = k2 * _phi(limiter, usl, hsl) * hsl
+        csr = k2 * _phi(limiter, lsr, hsr) * hsr
+        c_hi[PL, i] = cpl
+        c_hi[PR, i] = cpr
+        c_hi[SL, i] = csl
+        c_hi[SR, i] = csr
+        dq_v2 = c1 * lpr - c1 * hpl
+        dq_s22 = -z1 * c1 * lpr - z1 * c1 * hpl
+        dq_v1 = c2 * lsr - c2 * hsl
+        dq_s12 = -z2 * c2 * lsr - z2 * c2 * hsl
+        df_v2 = (cpl + cpr) - (c_lo[PL, i] + c_lo[PR, i])
+        df_s22 = z1 * (cpl - cpr) - z1 * (c_lo[PL, i] - c_lo[PR, i])
+        df_v1 = (csl + csr) - (c_lo[SL, i] + c_lo[SR, i])
+        df_s12 = z2 * (csl - csr) - z2 * (c_lo[SL, i] - c_lo[SR, i])
+        ds22 = -r * (dq_s22 + df_s22)
+        q[V2, j, i] -= r * (dq_v2 + df_v2)
+        q[S22, j, i] += ds22
+        q[S11, j, i] += ratio * ds22
+        q[S33, j, i] += ratio * ds22
+        q[V1, j, i] -= r * (dq_v1 + df_v1)
+        q[S12, j, i] -= r * (dq_s12 + df_s12)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
 def y2_sides(q, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, limiter, periodic, bottom,
              top, ring):
     """Waves ``[0]`` and corrections ``[1]`` of the bottom and top face rows into ``bottom``,
@@ -299,6 +348,10 @@ def y2_rows(q, j0, j1, rho, lam, mu, dy, dt, w_bottom, t_bottom, w_top, t_top, l
             c_hi = ring[3 + (j + 1) % 2]
             if j + 2 < j1:
                 a_up = ring[(j + 2) % 3]
+                if q.shape[2] >= ONE_PASS_MIN_CELLS:
+                    _y2_one_pass_row(q, j, z1, z2, k1, k2, c1, c2, r, ratio, limiter, a_lo, a_hi, a_up,
+                                     c_lo, c_hi)
+                    continue
                 y2_waves(q, j + 2, w_bottom, t_bottom, w_top, t_top, z1, z2, False, a_up)
             else:
                 a_up = above[0]
