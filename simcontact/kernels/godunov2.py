@@ -218,26 +218,36 @@ def y2_corrections(a_lo, a_mid, a_hi, k1, k2, limiter, c):
         c[SR, i] = k2 * _phi(limiter, a_lo[SR, i], a_mid[SR, i]) * a_mid[SR, i]
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _y2_cell(q, j, i, z1, z2, c1, c2, r, ratio, lo_pr, hi_pl, lo_sr, hi_sl, cpl, cpr, csl, csr, c0pl, c0pr,
+             c0sl, c0sr):
+    """Update cell i of row j from the right-going waves of the face below (``lo_pr``,
+    ``lo_sr``), the left-going ones of the face above (``hi_pl``, ``hi_sl``) and the corrections
+    of the faces above (``c*``) and below (``c0*``)."""
+    dq_v2 = c1 * lo_pr - c1 * hi_pl
+    dq_s22 = -z1 * c1 * lo_pr - z1 * c1 * hi_pl
+    dq_v1 = c2 * lo_sr - c2 * hi_sl
+    dq_s12 = -z2 * c2 * lo_sr - z2 * c2 * hi_sl
+    df_v2 = (cpl + cpr) - (c0pl + c0pr)
+    df_s22 = z1 * (cpl - cpr) - z1 * (c0pl - c0pr)
+    df_v1 = (csl + csr) - (c0sl + c0sr)
+    df_s12 = z2 * (csl - csr) - z2 * (c0sl - c0sr)
+    ds22 = -r * (dq_s22 + df_s22)
+    q[V2, j, i] -= r * (dq_v2 + df_v2)
+    q[S22, j, i] += ds22
+    q[S11, j, i] += ratio * ds22
+    q[S33, j, i] += ratio * ds22
+    q[V1, j, i] -= r * (dq_v1 + df_v1)
+    q[S12, j, i] -= r * (dq_s12 + df_s12)
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def _y2_update(q, j, z1, z2, c1, c2, r, ratio, a_lo, a_hi, c_lo, c_hi):
     """Update row ``j`` from the waves and corrections of the face rows below (lo) and above (hi)."""
     for i in range(q.shape[2]):
-        cpl, cpr, csl, csr = c_hi[PL, i], c_hi[PR, i], c_hi[SL, i], c_hi[SR, i]
-        dq_v2 = c1 * a_lo[PR, i] - c1 * a_hi[PL, i]
-        dq_s22 = -z1 * c1 * a_lo[PR, i] - z1 * c1 * a_hi[PL, i]
-        dq_v1 = c2 * a_lo[SR, i] - c2 * a_hi[SL, i]
-        dq_s12 = -z2 * c2 * a_lo[SR, i] - z2 * c2 * a_hi[SL, i]
-        df_v2 = (cpl + cpr) - (c_lo[PL, i] + c_lo[PR, i])
-        df_s22 = z1 * (cpl - cpr) - z1 * (c_lo[PL, i] - c_lo[PR, i])
-        df_v1 = (csl + csr) - (c_lo[SL, i] + c_lo[SR, i])
-        df_s12 = z2 * (csl - csr) - z2 * (c_lo[SL, i] - c_lo[SR, i])
-        ds22 = -r * (dq_s22 + df_s22)
-        q[V2, j, i] -= r * (dq_v2 + df_v2)
-        q[S22, j, i] += ds22
-        q[S11, j, i] += ratio * ds22
-        q[S33, j, i] += ratio * ds22
-        q[V1, j, i] -= r * (dq_v1 + df_v1)
-        q[S12, j, i] -= r * (dq_s12 + df_s12)
+        _y2_cell(q, j, i, z1, z2, c1, c2, r, ratio, a_lo[PR, i], a_hi[PL, i], a_lo[SR, i], a_hi[SL, i],
+                 c_hi[PL, i], c_hi[PR, i], c_hi[SL, i], c_hi[SR, i], c_lo[PL, i], c_lo[PR, i], c_lo[SL, i],
+                 c_lo[SR, i])
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -260,7 +270,7 @@ def _y2_one_pass_row(q, j, z1, z2, k1, k2, c1, c2, r, ratio, limiter, a_lo, a_hi
         a_up[SL, i] = usl
         a_up[SR, i] = usr
         hpl, hpr, hsl, hsr = a_hi[PL, i], a_hi[PR, i], a_hi[SL, i], a_hi[SR, i]
-        lpl, lpr, lsl, lsr = a_lo[PL, i], a_lo[PR, i], a_lo[SL, i], a_lo[SR, i]
+        lpr, lsr = a_lo[PR, i], a_lo[SR, i]
         cpl = k1 * _phi(limiter, upl, hpl) * hpl
         cpr = k1 * _phi(limiter, lpr, hpr) * hpr
         csl = k2 * _phi(limiter, usl, hsl) * hsl
@@ -269,21 +279,8 @@ def _y2_one_pass_row(q, j, z1, z2, k1, k2, c1, c2, r, ratio, limiter, a_lo, a_hi
         c_hi[PR, i] = cpr
         c_hi[SL, i] = csl
         c_hi[SR, i] = csr
-        dq_v2 = c1 * lpr - c1 * hpl
-        dq_s22 = -z1 * c1 * lpr - z1 * c1 * hpl
-        dq_v1 = c2 * lsr - c2 * hsl
-        dq_s12 = -z2 * c2 * lsr - z2 * c2 * hsl
-        df_v2 = (cpl + cpr) - (c_lo[PL, i] + c_lo[PR, i])
-        df_s22 = z1 * (cpl - cpr) - z1 * (c_lo[PL, i] - c_lo[PR, i])
-        df_v1 = (csl + csr) - (c_lo[SL, i] + c_lo[SR, i])
-        df_s12 = z2 * (csl - csr) - z2 * (c_lo[SL, i] - c_lo[SR, i])
-        ds22 = -r * (dq_s22 + df_s22)
-        q[V2, j, i] -= r * (dq_v2 + df_v2)
-        q[S22, j, i] += ds22
-        q[S11, j, i] += ratio * ds22
-        q[S33, j, i] += ratio * ds22
-        q[V1, j, i] -= r * (dq_v1 + df_v1)
-        q[S12, j, i] -= r * (dq_s12 + df_s12)
+        _y2_cell(q, j, i, z1, z2, c1, c2, r, ratio, lpr, hpl, lsr, hsl, cpl, cpr, csl, csr, c_lo[PL, i],
+                 c_lo[PR, i], c_lo[SL, i], c_lo[SR, i])
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
