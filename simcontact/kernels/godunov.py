@@ -288,7 +288,11 @@ def y_rows(q, j0, j1, rho, lam, mu, dy, dt, below, above, march, interleave_x, d
             xc, xn = xn, xc
         else:
             if j < j1 - 1:
-                if interleave_x and j + 1 < j1 - 1:
+                if one_pass and j + 1 < j1 - 1:
+                    # the one-pass rows (or the start) already left row j + 1's x faces in xc
+                    for i in range(nx):
+                        _x_cell(q, j + 1, i, xc, xv, xp, xl, xs)
+                elif interleave_x and j + 1 < j1 - 1:
                     x_rows(q, j + 1, j + 2, rho, lam, mu, dx, dt, w_left, t_left, w_right, t_right, xn)
                 fb = march[1 - k]
                 y_faces(q, j, rho, lam, mu, fb)
