@@ -1,24 +1,26 @@
 """``simcontact xdmf RUN``: an XDMF sidecar so that ParaView / VisIt open a run's fields.
 
-The sidecar ``RUN.xdmf`` sits beside ``RUN.h5`` and holds no data, only references into it
-(and the cell corners, written inline):
+The sidecar ``RUN.xdmf`` sits beside ``RUN.h5`` and holds no field data, only references into it
+(and into its own ``RUN.nodes.hdf5``):
 
 * one temporal collection over the output times; in each time step a spatial collection with
   one grid per body and one per contact (VTK's ``vtkXdmfReader`` turns it into one block each);
-* each body is a ``3DRectMesh`` of its cells' corners, ``2 (ny+1) (nx+1)`` nodes (``2 2 (nx+1)``
-  for a 1D layer) with ``VXVYVZ`` geometry: x and y from the CF ``x_bounds`` / ``y_bounds`` of
-  the file, z two nodes at 0 (VTK reads no cell data on a mesh one node thick; VTK places a
-  ``2DCoRectMesh`` in the wrong plane, docs/output.md). So VTK sees nx * ny cells whose bounds
-  are the body's. A mapped (curvilinear) body is a ``2DSMesh`` of its grid's nodes (``node_x``,
-  ``node_y`` in its group) with ``X_Y`` geometry, its fields as cell data on it;
+* every body is a mesh of its cells' corners on two node layers at z = 0 (VTK reads no cell
+  data on a mesh one node thick; the zero-thickness cells keep the bounds those of the body), so
+  VTK sees nx * ny cells whose bounds are the body's: a rectangle (and a 1D layer, y two nodes
+  at 0) a ``3DRectMesh`` with ``VXVYVZ`` geometry from the CF ``x_bounds`` / ``y_bounds`` of
+  the file, written inline; a mapped body a ``3DSMesh`` of its grid's nodes;
+* a 2D body's ``displacement`` is a *point* vector ``(u1, u2, 0)`` at the corners, so ParaView's
+  Warp By Vector works on it directly; it is in the sidecar's own small data file
+  ``RUN.nodes.hdf5`` (:mod:`simcontact.output.node_values`, with a mapped body's nodes), written
+  with it. A 1D layer's ``displacement`` is the cell vector ``(u1, u2, 0)``;
 * each float / int field of ``/bodies/<name>`` along ``(time, y, x)`` or ``(time, x)`` is a cell
-  attribute whose data is a ``HyperSlab`` selecting one output time of the HDF5 dataset, and
-  ``displacement`` the vector ``(u1, u2, 0)`` (a ``JOIN`` of the two slabs);
+  attribute whose data is a ``HyperSlab`` selecting one output time of the HDF5 dataset;
 * each contact is one polyline through its points (``point_x``, ``point_y``, undeformed), its
   per-point fields as point attributes.
 
 Only complete output times are listed (a killed run's half-written last one is left out). The
-HDF5 file is named by its file name, relative to the sidecar, so the pair can be moved together.
+HDF5 files are named by their file names, relative to the sidecar, so the three can be moved together.
 A killed run's file still carries the SWMR "open for writing" flags, which ParaView's HDF5
 refuses: ``simcontact repair RUN`` clears them.
 """
@@ -34,6 +36,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from .node_values import NODE_DTYPE, nodes_path, write_node_values
 from .writer import TIME
 from .reader import complete_lengths, open_readable, time_groups, time_variables
 
@@ -80,14 +83,14 @@ def _data_item(parent: ET.Element, dims: tuple[int, ...], dtype: np.dtype, fmt: 
 class _Body:
     name: str
     group: str  # "bodies/<name>"
-    #: the nodes of the cells' corners, m: x (nx + 1,), y (ny + 1,) or None for a layer (a line
-    #: of nx cells); empty for a mapped body, whose nodes are its group's node_x, node_y
+    #: the cells' corners of a rectangle, m: x (nx + 1,), y (ny + 1,) (None for a layer, a line
+    #: of nx cells); empty for a mapped body, whose corners are its group's node_x, node_y
     x_nodes: np.ndarray
     y_nodes: np.ndarray | None
     nx: int
     ny: int
     fields: list[tuple[str, tuple[int, ...], np.dtype]]  # name, full shape (time first), dtype
-    curvilinear: bool = False  # a mapped body: cell_x, cell_y (ny, nx) are its points
+    curvilinear: bool = False  # a mapped body
 
 
 @dataclass
@@ -164,32 +167,39 @@ def _slab(parent: ET.Element, h5name: str, group: str, name: str, shape: tuple[i
     return slab
 
 
-def _body_grid(parent: ET.Element, h5name: str, body: _Body, k: int) -> list[str]:
-    """One body at output time ``k``: a rectilinear mesh of the cells' corners (nx * ny cells,
-    bounds = the body), every field as cell data, the displacement (u1, u2, 0) as a vector."""
+def _body_grid(parent: ET.Element, h5name: str, nodes_name: str, body: _Body, k: int, n: int) -> list[str]:
+    """One body at output time ``k``: a mesh of the cells' corners (nx * ny cells, bounds = the
+    body) on two node layers at z = 0 (VTK reads no cell data on a mesh one node thick, and
+    the zero-thickness cells keep the bounds those of the body), every field as cell data, the
+    displacement (u1, u2, 0) as a vector: at the corners for a 2D body (``nodes_name``: the
+    sidecar's nodes file, ``n`` output times), per cell for a 1D layer."""
     grid = ET.SubElement(parent, "Grid", Name=body.name, GridType="Uniform")
-    if body.curvilinear:
-        # a mapped body: a structured grid of its nodes (VTK reads cell data on a 2DSMesh)
-        ET.SubElement(grid, "Topology", TopologyType="2DSMesh", Dimensions=f"{body.ny + 1} {body.nx + 1}")
-        geom = ET.SubElement(grid, "Geometry", GeometryType="X_Y")
-        for axis in ("x", "y"):
-            _data_item(geom, (body.ny + 1, body.nx + 1), np.dtype("f8"), "HDF", f"{h5name}:/{body.group}/node_{axis}")
-        return _cell_fields(grid, h5name, body, k, f"{body.ny} {body.nx}")
-    # two nodes at z = 0 (and at y = 0 for a layer): VTK reads no cell data on a mesh one node
-    # thick, and the zero-thickness cells keep the bounds those of the body
-    y_nodes = body.y_nodes if body.y_nodes is not None else np.zeros(2)
-    ET.SubElement(grid, "Topology", TopologyType="3DRectMesh", Dimensions=f"2 {y_nodes.size} {body.nx + 1}")
-    geom = ET.SubElement(grid, "Geometry", GeometryType="VXVYVZ")
-    _inline(geom, body.x_nodes)
-    _inline(geom, y_nodes)
-    _inline(geom, np.zeros(2))
+    planar = body.y_nodes is not None or body.curvilinear
+    corners = f"2 {body.ny + 1 if planar else 2} {body.nx + 1}"
+    if body.curvilinear:  # a structured grid of its nodes
+        ET.SubElement(grid, "Topology", TopologyType="3DSMesh", Dimensions=corners)
+        geom = ET.SubElement(grid, "Geometry", GeometryType="XYZ")
+        _data_item(geom, (2, body.ny + 1, body.nx + 1, 3), np.dtype("f8"), "HDF",
+                   f"{nodes_name}:/bodies/{body.name}/node_xyz")
+    else:  # a rectilinear grid of its corners, written inline
+        ET.SubElement(grid, "Topology", TopologyType="3DRectMesh", Dimensions=corners)
+        geom = ET.SubElement(grid, "Geometry", GeometryType="VXVYVZ")
+        _inline(geom, body.x_nodes)
+        _inline(geom, body.y_nodes if planar else np.zeros(2))
+        _inline(geom, np.zeros(2))
     cells = f"1 {body.ny} {body.nx}"  # a layer: "1 1 nx" (with "1 nx" VTK reads one value)
-    return _cell_fields(grid, h5name, body, k, cells)
+    written = _cell_fields(grid, h5name, body, k, cells, vector=not planar)
+    if planar and {"u1", "u2"} <= {name for name, _, _ in body.fields}:  # Warp By Vector reads it as it is
+        attr = ET.SubElement(grid, "Attribute", Name="displacement", AttributeType="Vector", Center="Node")
+        _slab(attr, nodes_name, f"bodies/{body.name}", "node_displacement", (n, 2, body.ny + 1, body.nx + 1, 2),
+              np.dtype(NODE_DTYPE), k, f"{corners} 2")
+        written.append("displacement")
+    return written
 
 
-def _cell_fields(grid: ET.Element, h5name: str, body: _Body, k: int, cells: str) -> list[str]:
+def _cell_fields(grid: ET.Element, h5name: str, body: _Body, k: int, cells: str, vector: bool) -> list[str]:
     """Every field of ``body`` at output time ``k`` as cell data of ``grid`` (``cells``: the
-    Dimensions VTK reads them in), and the displacement (u1, u2, 0) as a vector."""
+    Dimensions VTK reads them in), and with ``vector`` the displacement (u1, u2, 0) per cell."""
     written = []
     shapes = {}
     for name, shape, dtype in body.fields:
@@ -197,7 +207,7 @@ def _cell_fields(grid: ET.Element, h5name: str, body: _Body, k: int, cells: str)
         _slab(attr, h5name, body.group, name, shape, dtype, k, cells)
         shapes[name] = (shape, dtype)
         written.append(name)
-    if "u1" in shapes and "u2" in shapes:  # Warp By Vector reads it as it is
+    if vector and "u1" in shapes and "u2" in shapes:
         attr = ET.SubElement(grid, "Attribute", Name="displacement", AttributeType="Vector", Center="Cell")
         join = ET.SubElement(attr, "DataItem", ItemType="Function", Function="JOIN($0, $1, 0 * $1)",
                              Dimensions=f"{cells} 3")
@@ -226,11 +236,27 @@ def _contact_grid(parent: ET.Element, h5name: str, contact: _Contact, k: int) ->
     return written
 
 
+def _mapped_nodes(f: h5py.File, body: _Body) -> np.ndarray | None:
+    """A mapped body's grid nodes (ny + 1, nx + 1, 2), m; None for a rectangle."""
+    if not body.curvilinear:
+        return None
+    g = f[body.group]
+    return np.stack([g["node_x"][()], g["node_y"][()]], axis=-1).astype("f8")
+
+
+def _displacement(f: h5py.File, body: _Body) -> tuple[h5py.Dataset | None, h5py.Dataset | None]:
+    """The run's cell displacements u1, u2 of a body, or None where the run did not store them."""
+    g = f[body.group]
+    names = {name for name, _, _ in body.fields}
+    return tuple(g[c] if c in names else None for c in ("u1", "u2"))
+
+
 def write_xdmf(run: str | os.PathLike[str], out: str | os.PathLike[str] | None = None) -> XdmfResult:
     """Write the XDMF sidecar of ``run`` (default ``run`` with suffix ``.xdmf``)."""
     run = Path(run)
     target = Path(out) if out is not None else sidecar_path(run)
     h5name = os.path.relpath(run.resolve(), target.resolve().parent)
+    nodes_file = nodes_path(target)
     f, plain_readable = open_readable(run)
     with f:
         bodies, contacts = _groups(f)
@@ -242,6 +268,11 @@ def write_xdmf(run: str | os.PathLike[str], out: str | os.PathLike[str] | None =
         title = f.attrs.get("scenario_name", run.stem)
         if isinstance(title, bytes):
             title = title.decode()
+        target.parent.mkdir(parents=True, exist_ok=True)
+        planar = {b.name: (_mapped_nodes(f, b), *_displacement(f, b))
+                  for b in bodies if b.y_nodes is not None or b.curvilinear}
+        if planar:  # the 2D bodies' corner displacements, the mapped ones' nodes
+            write_node_values(nodes_file, planar, n)
 
     root = ET.Element("Xdmf", Version="2.0")
     root.set("xmlns:xi", "http://www.w3.org/2001/XInclude")
@@ -252,13 +283,12 @@ def write_xdmf(run: str | os.PathLike[str], out: str | os.PathLike[str] | None =
         step = ET.SubElement(series, "Grid", Name=f"t{k}", GridType="Collection", CollectionType="Spatial")
         ET.SubElement(step, "Time", Value=repr(float(t)))
         for b in bodies:
-            fields[b.name] = _body_grid(step, h5name, b, k)
+            fields[b.name] = _body_grid(step, h5name, nodes_file.name, b, k, n)
         for c in contacts:
             fields[c.name] = _contact_grid(step, h5name, c, k)
     ET.indent(root, space=" ")
     text = ('<?xml version="1.0" ?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n'
             + ET.tostring(root, encoding="unicode") + "\n")
-    target.parent.mkdir(parents=True, exist_ok=True)
     tmp = target.with_name(f".{target.name}.tmp")
     tmp.write_text(text, encoding="utf-8")
     os.replace(tmp, target)

@@ -13,6 +13,7 @@ from simcontact.cli import app
 from simcontact.runner import run_scenario
 from simcontact.scenario import validate
 from simcontact.output import xdmf as xdmf_mod
+from simcontact.output.node_values import cell_to_node, nodes_path
 from simcontact.output.xdmf import sidecar_path, write_sidecar_or_warn, write_xdmf
 
 from ..conftest import layer_data
@@ -44,7 +45,7 @@ def three_times(n):
 
 
 @pytest.mark.parametrize("key", ["1d", "2d"])
-def test_vtk_sees_the_cells_of_the_body_with_their_fields(runs, key):
+def test_vtk_sees_the_cells_of_the_body_with_their_fields(runs, key, capfd):
     """VTK's reader sees nx * ny cells whose bounds are the body's, every field as cell data
     equal to the file's at three output times, and the displacement as one 3-vector."""
     h5 = runs[key]
@@ -74,43 +75,67 @@ def test_vtk_sees_the_cells_of_the_body_with_their_fields(runs, key):
         np.testing.assert_allclose(grid.GetBounds(), (*body_bounds, 0.0, 0.0), rtol=0, atol=1e-15)
         cd = grid.GetCellData()
         names = {cd.GetArrayName(i) for i in range(cd.GetNumberOfArrays())}
-        assert names == set(fields) | {"displacement"}
+        assert names == set(fields) | ({"displacement"} if key == "1d" else set())
         for name, values in fields.items():
             got = vtk_to_numpy(cd.GetArray(name))
             assert got.dtype == values.dtype, name
             np.testing.assert_array_equal(got, values[k].reshape(-1), err_msg=f"{name} at step {k}")
-        u = vtk_to_numpy(cd.GetArray("displacement"))
-        assert u.shape == (nx * ny, 3)
-        np.testing.assert_array_equal(u, np.stack([fields["u1"][k].reshape(-1), fields["u2"][k].reshape(-1),
-                                                   np.zeros(nx * ny)], axis=1))
+        if key == "1d":  # a layer: the cell vector
+            u = vtk_to_numpy(cd.GetArray("displacement"))
+            assert u.shape == (nx * ny, 3)
+            np.testing.assert_array_equal(u, np.stack([fields["u1"][k].reshape(-1), fields["u2"][k].reshape(-1),
+                                                       np.zeros(nx * ny)], axis=1))
+        else:  # a 2D body: a point vector at the corners, on both node layers
+            u = vtk_to_numpy(grid.GetPointData().GetArray("displacement")).reshape(2, ny + 1, nx + 1, 3)
+            for comp in (0, 1):
+                corner = cell_to_node(fields[f"u{comp + 1}"][k])
+                # float32 storage: 6e-8 relative (half an ulp), of the largest displacement
+                scale = max(np.abs(corner).max(), 1e-300)
+                np.testing.assert_allclose(u[..., comp], np.broadcast_to(corner, u.shape[:3]), rtol=0,
+                                           atol=6e-8 * scale)
+            assert np.all(u[..., 2] == 0.0)
     assert np.abs(fields["u1"][-1]).max() > 0  # not a trivial check
     if key == "2d":
         assert fields["yielding"].max() == 1 and fields["s12"].std() > 0
         j, i = 3, 6  # an off-diagonal cell of the non-square grid: x fastest in VTK's order
         dx, dy = 0.04 / nx, 0.02 / ny
-        # the docs' ParaView recipe: Cell Data to Point Data, then Warp By Vector (displacement)
+        # Warp By Vector on the sidecar's grid as it is (displacement: a point vector)
         from vtkmodules.vtkCommonDataModel import vtkDataObject
         from vtkmodules.vtkFiltersCore import vtkCellDataToPointData
         from vtkmodules.vtkFiltersGeneral import vtkWarpVector
 
-        to_points = vtkCellDataToPointData()
-        to_points.SetInputData(grid)
         warp = vtkWarpVector()
-        warp.SetInputConnection(to_points.GetOutputPort())
+        warp.SetInputData(grid)
         warp.SetInputArrayToProcess(0, 0, 0, vtkDataObject.FIELD_ASSOCIATION_POINTS, "displacement")
         warp.Update()
         warped = warp.GetOutput()
         assert warped.GetNumberOfCells() == nx * ny
-        shift = np.abs(np.subtract(warped.GetBounds(), grid.GetBounds()))[:4]
-        # a corner moves by an average of its cells' displacements: never more than the largest
-        u_max = max(np.abs(fields["u1"][-1]).max(), np.abs(fields["u2"][-1]).max())
-        assert 0 < shift.max() <= u_max * (1 + 1e-12)
+        # every corner moved by its displacement
+        moved = vtk_to_numpy(warped.GetPoints().GetData()) - _points_of(grid)
+        np.testing.assert_allclose(moved, vtk_to_numpy(grid.GetPointData().GetArray("displacement")),
+                                   rtol=0, atol=1e-15)
+        # the corner values are what ParaView's Cell Data to Point Data gives from the cells
+        to_points = vtkCellDataToPointData()
+        to_points.SetInputData(grid)
+        to_points.Update()
+        for comp in ("u1", "u2"):
+            vtk_mean = vtk_to_numpy(to_points.GetOutput().GetPointData().GetArray(comp))
+            ours = vtk_to_numpy(grid.GetPointData().GetArray("displacement"))[:, int(comp[1]) - 1]
+            np.testing.assert_allclose(ours, vtk_mean, rtol=0, atol=6e-8 * np.abs(vtk_mean).max())
         c = i + nx * j
         box = [0.0] * 6
         grid.GetCellBounds(c, box)  # VTK's cell c is the file's cell (j, i): same corners
         np.testing.assert_allclose(box[:4], (-0.02 + i * dx, -0.02 + (i + 1) * dx, 0.01 + j * dy, 0.01 + (j + 1) * dy),
                                    rtol=0, atol=1e-15)
         assert vtk_to_numpy(grid.GetCellData().GetArray("s11"))[c] == fields["s11"][-1, j, i]
+    # VTK read every array without an error on the way (HDF5 or XDMF diagnostics on stderr)
+    err = capfd.readouterr().err
+    assert "HDF5-DIAG" not in err and "XDMF Error" not in err and "ERR|" not in err, err[-2000:]
+
+
+def _points_of(grid):
+    """The points (n, 3) of any VTK grid, m."""
+    return np.array([grid.GetPoint(i) for i in range(grid.GetNumberOfPoints())])
 
 
 def test_contact_points_are_a_polyline_with_their_fields(runs):
@@ -148,10 +173,14 @@ def test_sidecar_structure(runs):
         assert grid.get("Name") == "b" and contact.get("Name") == "c"
         assert grid.find("Topology").attrib == {"TopologyType": "3DRectMesh", "Dimensions": f"2 {ny + 1} {nx + 1}"}
         assert grid.find("Geometry").get("GeometryType") == "VXVYVZ"
-        assert {a.get("Center") for a in grid.findall("Attribute")} == {"Cell"}
+        centers = {a.get("Name"): a.get("Center") for a in grid.findall("Attribute")}
+        assert centers.pop("displacement") == "Node" and set(centers.values()) == {"Cell"}
         hdf = grid.find("Attribute/DataItem/DataItem[@Format='HDF']")
-        assert hdf.text == "2d.h5:/bodies/b/v1"  # relative to the sidecar: the pair can move
+        assert hdf.text == "2d.h5:/bodies/b/v1"  # relative to the sidecar: the files can move
+        disp = grid.find("Attribute[@Name='displacement']/DataItem/DataItem[@Format='HDF']")
+        assert disp.text == "2d.nodes.hdf5:/bodies/b/node_displacement"
         assert contact.find("Topology").get("TopologyType") == "Polyline"
+    assert nodes_path(sidecar_path(runs["2d"])).exists()
 
 
 def test_one_block_per_body_inside_each_time_step(tmp_path):
@@ -217,16 +246,20 @@ def test_mapped_body_is_a_curvilinear_mesh_of_its_nodes(tmp_path):
     grid = reader.GetOutputDataObject(0).GetBlock(0)
     assert grid.GetClassName() == "vtkStructuredGrid"
     assert grid.GetNumberOfCells() == 100
-    pts = vtk_to_numpy(grid.GetPoints().GetData())
+    pts = vtk_to_numpy(grid.GetPoints().GetData()).reshape(2, 11, 11, 3)  # two node layers at z = 0
     with h5py.File(res.path) as f:
         g = f["bodies/d"]
-        np.testing.assert_array_equal(pts[:, 0], g["node_x"][()].ravel())
-        np.testing.assert_array_equal(pts[:, 1], g["node_y"][()].ravel())
-        assert np.all(pts[:, 2] == 0.0)
+        for layer in pts:
+            np.testing.assert_array_equal(layer[..., 0], g["node_x"][()])
+            np.testing.assert_array_equal(layer[..., 1], g["node_y"][()])
+        assert np.all(pts[..., 2] == 0.0)
         np.testing.assert_array_equal(vtk_to_numpy(grid.GetCellData().GetArray("v2")), g["v2"][-1].ravel())
-        u = vtk_to_numpy(grid.GetCellData().GetArray("displacement"))
-        np.testing.assert_array_equal(u[:, 0], g["u1"][-1].ravel())
-        np.testing.assert_array_equal(u[:, 1], g["u2"][-1].ravel())
+        u = vtk_to_numpy(grid.GetPointData().GetArray("displacement")).reshape(2, 11, 11, 3)
+        for comp in (0, 1):  # the corner means of the cells, in float32 (6e-8 relative)
+            corner = cell_to_node(g[f"u{comp + 1}"][-1])
+            assert np.abs(corner).max() > 0
+            np.testing.assert_allclose(u[0, ..., comp], corner, rtol=0, atol=6e-8 * np.abs(corner).max())
+            np.testing.assert_array_equal(u[1, ..., comp], u[0, ..., comp])
         assert g["node_x"].shape == (11, 11) and g["cell_area"][()].sum() > 0
     out = tmp_path / "disk.png"
     r = CliRunner().invoke(app, ["plot", str(res.path), "--field", "v2", "--out", str(out)])
