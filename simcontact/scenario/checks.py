@@ -174,10 +174,9 @@ def _check_mapped(s: Scenario, name: str, body) -> list[str]:
         problems.append(f"solver.unsplit: true is not available on mapped grids ({key}.kind = 'mapped'); "
                         "allowed: false (the split second-order scheme)")
     for cname, c in s.contacts.items():
-        if c.is_two_body and name in (c.body, c.other_body):
-            problems.append(f"contacts.{cname}: two-body contact on a side of a mapped body ({key}) is not "
-                            "available; allowed: a rigid die against a mapped body, two-body contact between blocks")
-        elif c.body == name and getattr(s.dies[c.die], "rigid_body", None) is not None:
+        if c.is_two_body:
+            continue
+        if c.body == name and getattr(s.dies.get(c.die), "rigid_body", None) is not None:
             problems.append(f"contacts.{cname}: a die with mass (dies.{c.die}.rigid_body) against a mapped body "
                             f"({key}) is not available; allowed: a die with prescribed motion against a mapped body")
     if s.solver.order == 2 and s.solver.reconstruction == "mc_thinc_bvd":  # "auto" takes MC here
@@ -260,7 +259,10 @@ def _check_two_body(s: Scenario, key: str, cname: str, c, claimed: dict) -> list
     sides = SIDES_1D if isinstance(other, Layer) else SIDES_2D
     if c.other_side not in sides:
         return [f"{key}.other_side: {c.other_side!r} is not a side of a {other.kind} (allowed: {', '.join(sides)})"]
-    if OPPOSITE[c.side] != c.other_side:
+    # a mapped body's side names say nothing about which way it faces: any of its sides may
+    # meet any side of the other body
+    mapped = "mapped" in (s.bodies[c.body].kind, other.kind)
+    if not mapped and OPPOSITE[c.side] != c.other_side:
         return [f"{key}.other_side: {c.other_side!r} does not face side {c.side!r} "
                 f"(allowed: {OPPOSITE[c.side]!r})"]
     problems = []

@@ -588,7 +588,8 @@ class Contact(_Model):
     die: Str | None = Field(default=None, description="name of a [dies.*] table (body-die contact)")
     other_body: Str | None = Field(default=None, description="the other body (two-body contact)")
     other_side: Str | None = Field(default=None,
-                                   description="the other body's side facing ``side`` (two-body contact)")
+                                   description="the other body's side facing ``side`` (two-body contact; between "
+                                               "blocks the opposite one, a mapped body's any side)")
     friction: Float = Field(default=0.0, ge=0, description="Coulomb friction coefficient f (0 = frictionless)",
                             json_schema_extra=_unit("1"))
 

@@ -1,5 +1,9 @@
 """Two-body contact stage: a side of body ``+`` against the facing side of body ``-``.
 
+Two rectangles take :mod:`simcontact.contact.body_contact` (one normal per side); a pair with a
+mapped body takes :mod:`simcontact.contact.mapped_body_contact` (a normal and a length per face,
+the rectangle's side repeating its one normal): :class:`MappedBodyContact`.
+
 Two passes, then passes on top: each side is master once (:func:`body_contact_pass`: its
 points kept out of the other's surface) and the two passes' tractions are averaged; then the
 passes alternate on top of what is applied (the faces' state as the passes so far left it), each
@@ -27,7 +31,9 @@ import numpy as np
 
 from ..bodies import GridBody
 from ..contact.body_contact import body_contact_pass_coulomb, body_contact_pass_frictionless
+from ..contact.mapped_body_contact import mapped_body_contact_pass_coulomb, mapped_body_contact_pass_frictionless
 from ..kernels.boundary import face_state, traction_field_side
+from ..kernels.mapped_boundary import mapped_face_state, mapped_traction_field_side
 from ..scenario.checks import OVERLAP_TOLERANCE_CELLS
 from ..scenario.models import Solver
 from .base import CONTACT_FIELDS, ContactPoints, ContactStage
@@ -92,6 +98,66 @@ class _Side:
         self.t_own[...] = 0.0
         self.t_other[...] = 0.0
 
+    def finish(self, dt: float) -> None:
+        """The summed traction applied: the face velocity through the boundary contract, the
+        contact points moved by it."""
+        np.add(self.t_own, self.t_other, out=self.traction)
+        side = self.side
+        traction_field_side(side.face_state_velocity, side.face_state_traction, side.normal[0], side.normal[1],
+                            self.z1, self.z2, self.traction, side.velocity, side.traction)
+        self.u_face += dt * side.velocity
+
+    def force(self) -> tuple[float, float]:
+        """The force of the applied traction on the body, N per unit depth."""
+        area = self.side.face_area
+        return float(self.traction[0].sum()) * area, float(self.traction[1].sum()) * area
+
+
+class _FacedSide(_Side):
+    """A side with a normal and a length per face, for a pair with a mapped body (a rectangle's
+    side in such a pair repeats its one normal): the arrays of
+    :mod:`simcontact.contact.mapped_body_contact`."""
+
+    def __init__(self, body: GridBody, side: str):
+        super().__init__(body, side)
+        s = self.side
+        n = self.n
+        if body.mapped:
+            normals, lengths = s.normals, s.lengths
+        else:
+            normals, lengths = np.repeat(np.array(s.normal, dtype=float)[:, None], n, axis=1), np.full(n, s.face_area)
+        self.normals = np.ascontiguousarray(normals)
+        self.lengths = np.ascontiguousarray(lengths)
+        self.geometry = np.ascontiguousarray(np.vstack([self.normals, self.lengths[None]]))
+        self.pos = np.zeros((2, n))  # deformed face centres, m (x and y are its rows)
+        self.x, self.y = self.pos[0], self.pos[1]
+        # the undeformed tangents at the first and last faces, pointing away from the side
+        ends = []
+        for k, inner in ((0, 1), (n - 1, n - 2)):
+            tx, ty = -self.normals[1, k], self.normals[0, k]
+            if n > 1 and tx * (s.x[k] - s.x[inner]) + ty * (s.y[k] - s.y[inner]) < 0.0:
+                tx, ty = -tx, -ty
+            ends += [tx, ty]
+        self.constants = np.array([self.z1, self.z2, *ends])
+
+    def prepare(self) -> None:
+        s = self.side
+        mapped_face_state(self.body.q, s.code, self.normals, s.face_state_velocity, s.face_state_traction)
+        np.add(s.x, self.u_face[0], out=self.x)
+        np.add(s.y, self.u_face[1], out=self.y)
+        self.t_own[...] = 0.0
+        self.t_other[...] = 0.0
+
+    def finish(self, dt: float) -> None:
+        np.add(self.t_own, self.t_other, out=self.traction)
+        side = self.side
+        mapped_traction_field_side(side.face_state_velocity, side.face_state_traction, self.normals, self.z1,
+                                   self.z2, self.traction, side.velocity, side.traction)
+        self.u_face += dt * side.velocity
+
+    def force(self) -> tuple[float, float]:
+        return float(self.traction[0] @ self.lengths), float(self.traction[1] @ self.lengths)
+
 
 @stage_kind("body_contact", "two-body contact", section="contact", rank=0, fields=CONTACT_FIELDS)
 class BodyContact(ContactStage):
@@ -99,26 +165,34 @@ class BodyContact(ContactStage):
 
     @staticmethod
     def needs(s):
+        def faces(c):  # a pair with a mapped body takes each face's own normal and length
+            mapped = [n for n in (c.body, c.other_body) if s.bodies[n].kind == "mapped"]
+            return f"; per-face normals (mapped: bodies.{', bodies.'.join(mapped)})" if mapped else ""
+
         return [(ContactTarget(name), f"contacts.{name} puts bodies.{c.body} side {c.side} against "
                  f"bodies.{c.other_body} side {c.other_side}; problem (2.1) with m = 2d, closest-point pairing, "
-                 "two passes averaged, passes on top where points stay sunk") for name, c in s.contacts.items()
-                if c.is_two_body]
+                 "two passes averaged, passes on top where points stay sunk" + faces(c))
+                for name, c in s.contacts.items() if c.is_two_body]
 
     @staticmethod
     def build(sim, entry):
         c = sim.scenario.contacts[entry.target.contact]
-        return BodyContact(entry.target, sim.bodies[c.body], c.side, sim.bodies[c.other_body], c.other_side,
-                           sim.built("coulomb_friction", entry.target), sim.scenario.solver)
+        a, b = sim.bodies[c.body], sim.bodies[c.other_body]
+        cls = MappedBodyContact if a.mapped or b.mapped else BodyContact
+        return cls(entry.target, a, c.side, b, c.other_side, sim.built("coulomb_friction", entry.target),
+                   sim.scenario.solver)
+
+    _side_class = _Side
 
     def __init__(self, target: Target, body_a: GridBody, side_a: str, body_b: GridBody, side_b: str,
                  friction: CoulombFriction | None, solver: Solver):
         super().__init__(target, side_a)
-        self.a = _Side(body_a, side_a)
-        self.b = _Side(body_b, side_b)
+        self.a = self._side_class(body_a, side_a)
+        self.b = self._side_class(body_b, side_b)
         self.points = self.a.points  # the output is body a's points
         self.friction = friction
         # without friction the kernel holds the projection P_K only: no Uzawa code at all
-        self._kernel = body_contact_pass_frictionless if friction is None else body_contact_pass_coulomb
+        self._kernel = self._kernels[friction is not None]
         self.f = 0.0 if friction is None else friction.coefficient
         self.eps = solver.contact_tolerance
         self.tau = 0.0 if solver.uzawa_tau == "auto" else float(solver.uzawa_tau)
@@ -134,6 +208,9 @@ class BodyContact(ContactStage):
         # uneven pushes one-sidedly (a rebound 6.6e-3 m/s too fast on 150 against 200 cells,
         # where the average alone is within 7e-4 m/s and sinks 1.4e-4 of a cell).
         self.allowance = OVERLAP_TOLERANCE_CELLS * min(body_a.min_spacing, body_b.min_spacing)
+
+    #: the pass kernels, frictionless and with Coulomb friction
+    _kernels = (body_contact_pass_frictionless, body_contact_pass_coulomb)
 
     @property
     def external_force(self) -> np.ndarray:
@@ -159,6 +236,11 @@ class BodyContact(ContactStage):
             out, state, iterations, n_hat = master.more_out, master.more_state, master.more_iterations, master.more_n_hat
             dual = master.more_dual
             dual[...] = 0.0
+        return self._run_kernel(master, slave, t0m, t0s, dt, out, state, iterations, n_hat, dual)
+
+    def _run_kernel(self, master: _Side, slave: _Side, t0m, t0s, dt, out, state, iterations, n_hat, dual):
+        """The pass kernel on the two sides' arrays (the rectangles': one normal per side)."""
+        ms, ss = master.side, slave.side
         return self._kernel(
             master.x, master.y, ms.face_state_velocity, t0m, master.constants,
             slave.x, slave.y, ss.face_state_velocity, t0s, slave.constants,
@@ -203,20 +285,30 @@ class BodyContact(ContactStage):
                 break
         self._first = False
         for s in (a, b):
-            np.add(s.t_own, s.t_other, out=s.traction)
-            side = s.side
-            traction_field_side(side.face_state_velocity, side.face_state_traction, side.normal[0], side.normal[1],
-                                s.z1, s.z2, s.traction, side.velocity, side.traction)
-            s.u_face += dt * side.velocity
+            s.finish(dt)
         # Output: body a's points as solved in the pass where a is master (an exact solution of
         # (2.1), so it obeys the Coulomb law); the applied traction is the average of both passes
         # plus the pushes of the passes on top, which differs only where the two surfaces'
         # normals differ (edges) and at the ends of the contact.
-        area = a.side.face_area
-        self.force[0] = float(a.traction[0].sum()) * area
-        self.force[1] = float(a.traction[1].sum()) * area
+        self.force[0], self.force[1] = a.force()
         self.work["friction_work"] += friction_power * dt
         self.max_iterations = max(self.max_iterations, max_it)
         self.unconverged += bad
         if self.friction is not None:
             self.total_iterations += int(a.points.iterations.sum()) + int(b.points.iterations.sum())
+
+
+class MappedBodyContact(BodyContact):
+    """Two-body contact where one body or both are mapped: every face with its own normal and
+    length (:mod:`simcontact.contact.mapped_body_contact`), the points and the slave's surface
+    the deformed face centres; the passes and their averaging as for two rectangles."""
+
+    _side_class = _FacedSide
+    _kernels = (mapped_body_contact_pass_frictionless, mapped_body_contact_pass_coulomb)
+
+    def _run_kernel(self, master: _FacedSide, slave: _FacedSide, t0m, t0s, dt, out, state, iterations, n_hat, dual):
+        return self._kernel(
+            master.pos, master.side.face_state_velocity, t0m, master.geometry, master.constants,
+            slave.pos, slave.side.face_state_velocity, t0s, slave.geometry, slave.constants,
+            dt, self.f, self.eps, self.tau, self.max_outer, self.max_inner, self.diagonal,
+            master.t_own, slave.t_other, out, state, iterations, n_hat, dual, self._scratch, self._work)

@@ -499,8 +499,14 @@ CROSS_TABLE = [
         low={"kind": "level_set", "shape": {"kind": "circle", "center": [0.005, 0.0], "radius": 0.001}}),
      "dies.low: overlaps bodies.block"),
     ("mapped", lambda d: d["bodies"]["disk"]["shape"].update(center=[0.005, 0.004]), "bodies.lens, bodies.disk"),
-    ("mapped", lambda d: d.update(dies={"wall": {"kind": "half_plane", "point": [0, 0], "normal": [0, 1]}},
-                                  contacts={"c": {"body": "disk", "side": "bottom", "other_body": "lens", "other_side": "top"}}), "contacts.c"),
+    # two-body contact on mapped sides: any pair of sides may meet, but a contact side takes no
+    # boundary condition and a side is claimed once
+    ("mapped", lambda d: d.update(contacts={"c": {"body": "disk", "side": "bottom", "other_body": "lens",
+                                                  "other_side": "left"}}),
+     "contacts.c.other_side: bodies.lens.sides.left also sets a boundary condition"),
+    ("mapped", lambda d: d.update(contacts={"c": {"body": "disk", "side": "bottom", "other_body": "lens", "other_side": "top"},
+                                            "d": {"body": "lens", "side": "top", "other_body": "disk", "other_side": "left"}}),
+     "contacts.d.side: lens.top is already the contact side of contacts.c"),
 ]
 
 
