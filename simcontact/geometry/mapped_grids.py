@@ -13,7 +13,7 @@ four curves (Coons/transfinite interpolation of polylines and circular arcs para
 length), disk and half-disk (the logically rectangular disk map of Calhoun, Helzel and LeVeque,
 SIAM Review 50 (2008): the rings of the logical square go to circular arcs whose radius is the
 disk's, so the centre is a Cartesian patch with no singular point), ring sector, bar with a
-rounded nose (a Coons patch), and nodes read from a ``.npy`` file.
+rounded nose (a Coons patch), and nodes read from a ``.npy`` file or a gmsh mesh.
 """
 
 from __future__ import annotations
@@ -348,12 +348,17 @@ def curve_problems(shape, where: str) -> list[str]:
 
 
 def load_node_file(path: str) -> np.ndarray:
-    """The node array of a ``file`` shape, (2, ny + 1, nx + 1) float64; ValueError naming what
-    is wrong."""
-    try:
-        a = np.load(path, allow_pickle=False)
-    except (OSError, ValueError) as e:
-        raise ValueError(f"cannot read {path!r} as a .npy array ({e})") from None
+    """The node array of a ``file`` shape, (2, ny + 1, nx + 1) float64: a ``.npy`` array, or a
+    gmsh mesh (``.msh``, :mod:`.gmsh_grids`); ValueError naming what is wrong."""
+    if path.lower().endswith(".msh"):
+        from .gmsh_grids import load_gmsh_grid
+
+        a = load_gmsh_grid(path)
+    else:
+        try:
+            a = np.load(path, allow_pickle=False)
+        except (OSError, ValueError) as e:
+            raise ValueError(f"cannot read {path!r} as a .npy array ({e})") from None
     if a.ndim != 3 or a.shape[0] != 2 or a.shape[1] < 3 or a.shape[2] < 3:
         raise ValueError(f"{path!r} holds an array of shape {a.shape}; allowed: (2, ny + 1, nx + 1) with nx, ny >= 2")
     if not np.issubdtype(a.dtype, np.floating) and not np.issubdtype(a.dtype, np.integer):

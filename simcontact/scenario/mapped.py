@@ -130,11 +130,13 @@ class RoundedBar(_Model):
 
 
 class FileGrid(_Model):
-    """Node coordinates read from a ``.npy`` file: an array of shape (2, ny + 1, nx + 1), x then
-    y of node (i, j) at [:, j, i] (m); cells counter-clockwise (i to the right, j up)."""
+    """Node coordinates read from a file: a ``.npy`` array of shape (2, ny + 1, nx + 1), x then
+    y of node (i, j) at [:, j, i] (m), cells counter-clockwise (i to the right, j up); or a gmsh
+    mesh (``.msh``, read through the gmsh Python package) of one surface meshed with structured
+    (transfinite, recombined) quadrilaterals, i = 0 and j = 0 at its corner of smallest x + y."""
 
     kind: Literal["file"]
-    path: Str = Field(description="the .npy file (relative to the working directory)")
+    path: Str = Field(description="the .npy node file or the .msh gmsh mesh (relative to the working directory)")
 
 
 Shape = Annotated[Union[RotatedRectangle, Quadrilateral, Patch, Disk, HalfDisk, RingSector, RoundedBar, FileGrid],

@@ -643,6 +643,30 @@ def test_unreadable_files(tmp_path, monkeypatch, content, expect):
     _refused(tmp_path, monkeypatch, path, expect)
 
 
+@pytest.mark.parametrize("mesh, expect", [
+    (None, "bodies.disk.shape.path: cannot read 'grid.msh': no such file"),
+    ("garbage", "bodies.disk.shape.path: cannot read 'grid.msh' as a gmsh mesh"),
+    ("triangles", "bodies.disk.shape.path: 'grid.msh' holds 3-node triangles; allowed: 4-node quadrilaterals"),
+    ("folded", "bodies.disk.shape: cell (i=4, j=2) near (0.01, 0.0085) m is folded or inverted"),
+], ids=["missing", "garbage", "triangles", "folded"])
+def test_bad_gmsh_meshes(tmp_path, monkeypatch, mesh, expect):
+    """A mapped body's gmsh mesh that is missing, not a mesh, not of quadrilaterals, or has a
+    folded cell (a node moved past the row above it) is refused, naming the key and the place."""
+    from ..geometry.test_gmsh_grids import RECTANGLE, write_transfinite_mesh
+
+    path = tmp_path / "grid.msh"
+    if mesh == "garbage":
+        path.write_text("not a mesh\n")
+    elif mesh == "triangles":
+        write_transfinite_mesh(path, RECTANGLE, (8, 4), recombine=False)
+    elif mesh == "folded":
+        write_transfinite_mesh(path, RECTANGLE, (8, 4), move=((0.01, 0.005), (0.01, 0.0085)))
+    data = _scene("mapped")
+    data["bodies"]["disk"]["shape"] = {"kind": "file", "path": "grid.msh"}
+    data["bodies"]["disk"].pop("cells")
+    _refused(tmp_path, monkeypatch, _write_scene(tmp_path, data), expect)
+
+
 # --------------------------------------------------------------------------- --set
 @pytest.mark.parametrize("override, expect", [
     ("solver.cfl", "no '=' found"),
