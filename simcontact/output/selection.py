@@ -64,10 +64,40 @@ def _grid(body: Layer | Block):
     return nx, ny, body.width / nx, body.height / ny, body.origin
 
 
+def _mapped_centroids(body) -> tuple[np.ndarray, np.ndarray]:
+    """The cell centroids (ny, nx) of a mapped body, m (its grid built from the shape)."""
+    from ..geometry.mapped_grids import GridGeometry, mapped_nodes
+
+    g = GridGeometry.of(*mapped_nodes(body))
+    return g.centroid_x, g.centroid_y
+
+
+def _mapped_probe_cells(body, probe: Probe) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(iy, ix, x, y)`` of a probe on a mapped body: the cells located by their centroids
+    (``point`` the nearest, ``box`` those inside), ``side`` the row or column along it."""
+    cx, cy = _mapped_centroids(body)
+    ny, nx = cx.shape
+    if probe.point is not None:
+        k = int(np.argmin((cx - probe.point[0]) ** 2 + (cy - probe.point[1]) ** 2))
+        iy, ix = np.array([k // nx]), np.array([k % nx])
+    elif probe.side is not None:
+        if probe.side in ("left", "right"):
+            iy, ix = np.arange(ny), np.full(ny, 0 if probe.side == "left" else nx - 1)
+        else:
+            iy, ix = np.full(nx, 0 if probe.side == "bottom" else ny - 1), np.arange(nx)
+    else:
+        lo, hi = probe.box
+        iy, ix = np.nonzero((cx >= lo[0]) & (cx <= hi[0]) & (cy >= lo[1]) & (cy <= hi[1]))
+    return iy, ix, cx[iy, ix].copy(), cy[iy, ix].copy()
+
+
 def probe_cell_count(s: Scenario, probe: Probe) -> int:
     """How many cells probe ``probe`` samples, counted without building its index arrays (the
-    resource estimate runs before a too-large grid is refused)."""
+    resource estimate runs before a too-large grid is refused; a mapped body's grid is built,
+    the validation having built it already)."""
     body = s.bodies[probe.body]
+    if body.kind == "mapped":
+        return int(_mapped_probe_cells(body, probe)[0].size)
     nx, ny, dx, dy, (x0, y0) = _grid(body)
     if probe.point is not None:
         return 1
@@ -87,6 +117,11 @@ def probe_cell_count(s: Scenario, probe: Probe) -> int:
 def probe_cells(s: Scenario, name: str, probe: Probe) -> ProbeCells:
     """The cells of probe ``name`` (the scenario is checked: the probe names cells that exist)."""
     body = s.bodies[probe.body]
+    fields = tuple(probe.fields) if probe.fields else body_field_names(s, probe.body)
+    if body.kind == "mapped":
+        iy, ix, x, y = _mapped_probe_cells(body, probe)
+        return ProbeCells(name, probe.body, iy.astype(np.intp), ix.astype(np.intp), x, y, probe.point is not None,
+                          fields)
     nx, ny, dx, dy, (x0, y0) = _grid(body)
     xc = x0 + (np.arange(nx) + 0.5) * dx
     yc = y0 + (np.arange(ny) + 0.5) * dy if isinstance(body, Block) else np.zeros(1)
@@ -106,7 +141,6 @@ def probe_cells(s: Scenario, name: str, probe: Probe) -> ProbeCells:
         iny = (yc >= lo[1]) & (yc <= hi[1]) if isinstance(body, Block) else np.ones(1, bool)
         IY, IX = np.nonzero(iny[:, None] & inx[None, :])
         iy, ix = IY, IX
-    fields = tuple(probe.fields) if probe.fields else body_field_names(s, probe.body)
     return ProbeCells(name, probe.body, iy.astype(np.intp), ix.astype(np.intp), xc[ix].copy(), yc[iy].copy(),
                       probe.point is not None, fields)
 
@@ -134,7 +168,8 @@ def probe_problems(s: Scenario) -> list[str]:
         if body is None:
             problems.append(f"{key}.body: unknown body {p.body!r} (bodies: {', '.join(s.bodies)})")
             continue
-        if body.kind == "mapped":  # refused by the mapped body's checks
+        if body.kind == "mapped":
+            problems += _mapped_probe_problems(s, key, name, p, body)
             continue
         dim = 1 if isinstance(body, Layer) else 2
         nx, ny, dx, dy, (x0, y0) = _grid(body)
@@ -167,4 +202,40 @@ def probe_problems(s: Scenario) -> list[str]:
             for n in p.fields:
                 if n not in allowed:
                     problems.append(f"{key}.fields: {n!r} is not a field of bodies.{p.body} (allowed: {', '.join(allowed)})")
+    return problems
+
+
+def _mapped_probe_problems(s: Scenario, key: str, name: str, p: Probe, body) -> list[str]:
+    """A probe on a mapped body: a point [x, y] inside the body's outline, one of its four sides,
+    a box holding at least one cell centroid, fields the body writes."""
+    from shapely.geometry import Point, Polygon
+
+    from ..geometry.mapped_grids import boundary_ring, mapped_nodes
+
+    problems = []
+    if p.point is not None:
+        if len(p.point) != 2:
+            problems.append(f"{key}.point: a mapped body takes [x, y] (got {len(p.point)} numbers)")
+        else:
+            outline = Polygon(boundary_ring(*mapped_nodes(body)))
+            if not outline.covers(Point(*p.point)):
+                x0, y0, x1, y1 = outline.bounds
+                problems.append(f"{key}.point: {p.point} lies outside bodies.{p.body} (its outline within "
+                                f"[{x0:g}, {x1:g}] x [{y0:g}, {y1:g}] m); allowed: a point of the body")
+    if p.side is not None and p.side not in SIDES_2D:
+        problems.append(f"{key}.side: {p.side!r} is not a side of a mapped body (allowed: {', '.join(SIDES_2D)})")
+    if p.box is not None:
+        lo, hi = p.box
+        if len(lo) != 2 or len(hi) != 2:
+            problems.append(f"{key}.box: a mapped body takes [[x, y], [x, y]] (lower and upper corner)")
+        elif lo[0] > hi[0] or lo[1] > hi[1]:
+            problems.append(f"{key}.box: the lower corner {lo} is above the upper corner {hi} in some coordinate")
+        elif probe_cells(s, name, p).ix.size == 0:
+            problems.append(f"{key}.box: no cell centroid of bodies.{p.body} lies in {p.box}; allowed: a box "
+                            "holding at least one cell centroid")
+    if p.fields is not None:
+        allowed = body_field_names(s, p.body)
+        for n in p.fields:
+            if n not in allowed:
+                problems.append(f"{key}.fields: {n!r} is not a field of bodies.{p.body} (allowed: {', '.join(allowed)})")
     return problems

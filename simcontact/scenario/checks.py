@@ -186,10 +186,6 @@ def _check_mapped(s: Scenario, name: str, body) -> list[str]:
     if model not in ("elastic", "ideally plastic"):
         problems.append(f"materials.{body.material}: {model} is not available on a mapped body ({key}); "
                         "allowed: an elastic or ideally plastic material")
-    for pname, probe in s.output.probes.items():
-        if probe.body == name:
-            problems.append(f"output.probes.{pname}: probes on a mapped body ({key}) are not available; allowed: "
-                            "probes on layers and blocks")
     for side, cond in body.sides.items():
         if cond.kind in ("pressure", "traction_table"):
             problems.append(f"{key}.sides.{side}.kind: {cond.kind!r} is not available on a mapped body; allowed: "

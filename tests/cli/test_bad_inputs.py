@@ -284,8 +284,17 @@ MISSING = [
 OUT_OF_RANGE = [
     # what the mapped scheme does not do yet is refused, naming the key and what is allowed
     ("mapped", ("solver", "reconstruction"), "mc_thinc_bvd", "solver.reconstruction", "allowed: 'mc'"),
-    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "point": [0.0, 0.03]}}}, "output.probes.p",
-     "probes on layers and blocks"),
+    # probes on a mapped body: a point of the body, a box holding a cell centroid, [x, y]
+    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "point": [0.0, 0.04]}}}, "output.probes.p.point",
+     "allowed: a point of the body"),
+    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "point": [0.0]}}}, "output.probes.p.point",
+     "takes [x, y]"),
+    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "box": [[0.02, 0.02], [0.021, 0.021]]}}},
+     "output.probes.p.box", "allowed: a box holding at least one cell centroid"),
+    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "side": "front"}}}, "output.probes.p.side",
+     "left, right, bottom, top"),
+    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "side": "top", "fields": ["eps_p"]}}},
+     "output.probes.p.fields", "allowed: v1"),
     ("mapped", ("materials", "steel", "flow_curve"), [[0.0, 2.0e8], [0.1, 3.0e8]], "materials.steel",
      "allowed: an elastic or ideally plastic material"),
     ("1d", ("end_time",), 0.0, "end_time", "greater than 0"),

@@ -13,7 +13,7 @@ from simcontact.runner import run_scenario
 from simcontact.scenario import load_scenario, validate
 from simcontact.scenario.resources import estimate
 from tests.conftest import layer_data
-from ..conftest import MACHINING_TOOL_FED
+from ..conftest import MACHINING_TOOL_FED, STEEL
 
 VN0, H, CELLS = 10.0, 0.01, 50
 
@@ -172,3 +172,34 @@ def test_a_float32_field_subset(machining_pair):
     # per-dataset overheads of the 8 datasets less)
     drop = estimate(s_full).file_bytes - estimate(s_small).file_bytes
     assert drop >= (9 * 8 + 1 - 2 * 4) * cells_times
+
+
+def test_probes_on_a_mapped_body_locate_cells_by_centroid(run_data):
+    """Probes on a mapped body (a disk, 12 x 12 cells, striking a flat): ``point`` records the cell
+    whose centroid is nearest, ``box`` the cells whose centroids lie in it, ``side`` the cells
+    along the side; at every output time each probe's values are its cells' field values."""
+    data = {"end_time": 2e-6, "materials": {"m": STEEL},
+            "bodies": {"d": {"kind": "mapped", "material": "m", "cells": [12, 12], "initial_velocity": [0.0, -10.0],
+                             "shape": {"kind": "disk", "center": [0.0, 0.01], "radius": 0.01}}},
+            "dies": {"floor": {"kind": "half_plane", "point": [0.0, 0.0], "normal": [0.0, 1.0]}},
+            "contacts": {"c": {"body": "d", "side": "bottom", "die": "floor"}},
+            "output": {"every_steps": 4, "probes": {
+                "tip": {"body": "d", "point": [0.001, 0.0015], "fields": ["s22", "v2"]},
+                "zone": {"body": "d", "box": [[-0.004, 0.0], [0.004, 0.004]], "fields": ["s22"]},
+                "rim": {"body": "d", "side": "bottom", "fields": ["v2"]}}}}
+    res, tree = run_data(data)
+    assert res.status == "completed", res.message
+    b, h = tree["bodies/d"].ds, tree["history"].ds
+    cx, cy = b.cell_x.values, b.cell_y.values  # centroids (y, x)
+    k = np.argmin((cx - 0.001) ** 2 + (cy - 0.0015) ** 2)
+    iy, ix = np.unravel_index(k, cx.shape)
+    for name in ("s22", "v2"):
+        np.testing.assert_array_equal(h[f"tip_{name}"].values, b[name].values[:, iy, ix])
+    inside = np.argwhere((np.abs(cx) <= 0.004) & (cy >= 0.0) & (cy <= 0.004))
+    zone = h.zone_s22
+    assert zone.sizes["zone_cell"] == len(inside) > 0
+    for j, (jy, jx) in enumerate(inside):
+        assert (h.zone_x.values[j], h.zone_y.values[j]) == (cx[jy, jx], cy[jy, jx])
+        np.testing.assert_array_equal(zone.values[:, j], b.s22.values[:, jy, jx])
+    np.testing.assert_array_equal(h.rim_v2.values, b.v2.values[:, 0, :])
+    assert np.abs(h.tip_s22.values).max() > 0  # the probe sits in the loaded zone
