@@ -90,11 +90,15 @@ def mapped_periodic_faces(v0a, t0a, v0b, t0b, normals_b, z1, z2, wa, ta, wb, tb)
 
 
 @njit(cache=True)
-def mapped_traction_field_side(v0, t0, normals, z1, z2, traction, w, t):
-    """Given traction per face ``traction`` (2, n) Pa (a two-body contact's): ``t = T`` and
-    ``w = v0 + Z(n_k)^{-1} (T - t0)`` with each face's outward normal ``normals[:, k]``."""
+def mapped_traction_field_side(v0, t0, normals, lengths, z1, z2, traction, w, t):
+    """Given traction per face ``traction`` (2, n) Pa (a two-body contact's, a pressure's):
+    ``t = T`` and ``w = v0 + Z(n_k)^{-1} (T - t0)`` with each face's outward normal
+    ``normals[:, k]``. Returns ``sum L t.w`` (W per unit depth)."""
+    power = 0.0
     for k in range(v0.shape[1]):
         t[0, k] = traction[0, k]
         t[1, k] = traction[1, k]
         w[0, k], w[1, k] = traction_point(v0[0, k], v0[1, k], t0[0, k], t0[1, k], normals[0, k], normals[1, k],
                                           z1, z2, traction[0, k], traction[1, k])
+        power += lengths[k] * (t[0, k] * w[0, k] + t[1, k] * w[1, k])
+    return power

@@ -11,6 +11,11 @@ from ..geometry.polygon import polygon_problems
 from .models import OPPOSITE, SIDES_1D, SIDES_2D, Layer, PlaneDie, PolygonDie, Scenario
 from .shapes import LevelSetDie, ProfileDie
 
+# A mapped side whose faces turn by less than this (rad) is straight: a pressure on it is allowed.
+# On a curved side (a disk under a slow all-around pressure) the mapped scheme ends 0.085-0.1 % of
+# the work above it, for 16^2 to 64^2 cells, CFL 0.45 and 0.9, orders 1 and 2, any p (the
+# watchdog's allowance); straight-sided turned and skewed grids dissipate as the rectangle does.
+STRAIGHT_SIDE_TURN = 1e-9
 # A die may touch the body at t = 0; overlapping it by more than this fraction of a cell is refused.
 OVERLAP_TOLERANCE_CELLS = 1e-3
 # A run of more steps than this never ends in practice (at a million steps per second, the rate
@@ -179,6 +184,13 @@ def _check_mapped(s: Scenario, name: str, body) -> list[str]:
         if c.body == name and getattr(s.dies.get(c.die), "rigid_body", None) is not None:
             problems.append(f"contacts.{cname}: a die with mass (dies.{c.die}.rigid_body) against a mapped body "
                             f"({key}) is not available; allowed: a die with prescribed motion against a mapped body")
+    for side, cond in body.sides.items():
+        turn = _side_turn(X, Y, side) if cond.kind == "pressure" else 0.0
+        if turn > STRAIGHT_SIDE_TURN:
+            problems.append(f"{key}.sides.{side}.kind: 'pressure' on a curved side of a mapped body is not available "
+                            f"(its faces turn by {math.degrees(turn):.3g} deg; the mapped scheme gains about 0.1 % "
+                            "of a pressure's work on a disk); allowed: pressure on a straight side, or "
+                            "traction_table, traction, velocity, free, symmetry, periodic")
     if s.solver.order == 2 and s.solver.reconstruction == "mc_thinc_bvd":  # "auto" takes MC here
         problems.append(f"solver.reconstruction: {s.solver.reconstruction!r} is not available on mapped grids "
                         f"({key}.kind = 'mapped'); allowed: 'mc' or 'auto' (which takes MC there)")
@@ -186,11 +198,18 @@ def _check_mapped(s: Scenario, name: str, body) -> list[str]:
     if model not in ("elastic", "ideally plastic"):
         problems.append(f"materials.{body.material}: {model} is not available on a mapped body ({key}); "
                         "allowed: an elastic or ideally plastic material")
-    for side, cond in body.sides.items():
-        if cond.kind in ("pressure", "traction_table"):
-            problems.append(f"{key}.sides.{side}.kind: {cond.kind!r} is not available on a mapped body; allowed: "
-                            "free, velocity, traction, symmetry, periodic")
     return problems
+
+
+def _side_turn(X, Y, side: str) -> float:
+    """The largest angle (rad) between the first face of a mapped side and any other of its
+    faces: 0 for a straight side."""
+    import numpy as np
+
+    row = {"left": (X[:, 0], Y[:, 0]), "right": (X[:, -1], Y[:, -1]),
+           "bottom": (X[0, :], Y[0, :]), "top": (X[-1, :], Y[-1, :])}[side]
+    dx, dy = np.diff(row[0]), np.diff(row[1])
+    return float(np.abs(np.arctan2(dx[0] * dy - dy[0] * dx, dx[0] * dx + dy[0] * dy)).max())
 
 
 def _check_material(name: str, m) -> list[str]:

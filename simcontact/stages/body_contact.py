@@ -151,8 +151,8 @@ class _FacedSide(_Side):
     def finish(self, dt: float) -> None:
         np.add(self.t_own, self.t_other, out=self.traction)
         side = self.side
-        mapped_traction_field_side(side.face_state_velocity, side.face_state_traction, self.normals, self.z1,
-                                   self.z2, self.traction, side.velocity, side.traction)
+        mapped_traction_field_side(side.face_state_velocity, side.face_state_traction, self.normals, self.lengths,
+                                   self.z1, self.z2, self.traction, side.velocity, side.traction)
         self.u_face += dt * side.velocity
 
     def force(self) -> tuple[float, float]:

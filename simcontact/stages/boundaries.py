@@ -201,7 +201,7 @@ class PrescribedPressure(BoundaryStage):
     def build(sim, entry):
         t = entry.target
         cond = sim.scenario.bodies[t.body].sides[t.side]
-        return PrescribedPressure(t, sim.bodies[t.body], t.side, cond.pressure)
+        return variant(PrescribedPressure, sim.bodies[t.body])(t, sim.bodies[t.body], t.side, cond.pressure)
 
     def __init__(self, target, body, side, table):
         super().__init__(target, body, side)
@@ -239,7 +239,7 @@ class TractionFromTable(BoundaryStage):
     def build(sim, entry):
         t = entry.target
         cond = sim.scenario.bodies[t.body].sides[t.side]
-        return TractionFromTable(t, sim.bodies[t.body], t.side, cond.traction)
+        return variant(TractionFromTable, sim.bodies[t.body])(t, sim.bodies[t.body], t.side, cond.traction)
 
     def __init__(self, target, body, side, table):
         super().__init__(target, body, side)

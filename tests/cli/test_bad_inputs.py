@@ -138,7 +138,11 @@ BASE_MAPPED = {
                            "left": [{"kind": "polyline", "points": [[0.0, 0.0], [0.0, 0.005]]}]},
                  "sides": {"left": {"kind": "symmetry"}}},
         "disk": {"kind": "mapped", "material": "steel", "cells": [8, 8],
-                 "shape": {"kind": "half_disk", "center": [0.0, 0.03], "radius": 0.005, "angle": 10.0}},
+                 "shape": {"kind": "half_disk", "center": [0.0, 0.03], "radius": 0.005, "angle": 10.0},
+                 # pressure and traction tables on mapped sides (a pressure on its straight side only)
+                 "sides": {"top": {"kind": "pressure", "pressure": {"times": [0.0, 1e-6], "values": [0.0, 1e8]}},
+                           "left": {"kind": "traction_table",
+                                    "traction": {"times": [0.0, 1e-6], "values": [[0.0, 0.0], [1e7, 0.0]]}}}},
     },
     "solver": {"cfl": 0.9, "order": 2},
 }
@@ -284,6 +288,10 @@ MISSING = [
 OUT_OF_RANGE = [
     # what the mapped scheme does not do yet is refused, naming the key and what is allowed
     ("mapped", ("solver", "reconstruction"), "mc_thinc_bvd", "solver.reconstruction", "allowed: 'mc'"),
+    # a pressure on a mapped body's curved side (the half-disk's arc) is refused; on a straight one allowed
+    ("mapped", ("bodies", "disk", "sides", "bottom"), {"kind": "pressure", "pressure": {"times": [0.0, 1e-6],
+                                                                                       "values": [0.0, 1e8]}},
+     "bodies.disk.sides.bottom.kind", "allowed: pressure on a straight side"),
     # probes on a mapped body: a point of the body, a box holding a cell centroid, [x, y]
     ("mapped", ("output",), {"probes": {"p": {"body": "disk", "point": [0.0, 0.04]}}}, "output.probes.p.point",
      "allowed: a point of the body"),
