@@ -55,3 +55,18 @@ def area_return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, area):
             yielding[k] = 1
             work += work_per_excess * excess * area[k]
     return work
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def area_plastic_work(q, eps_before, eps_p, area):
+    """The plastic work (J per unit depth) of a hardening return that took ``eps_p`` from
+    ``eps_before`` (n_cells,): per cell that flowed, ``Y d`` times its area ``area`` m^2, with
+    ``d`` the increment of eps_p and ``Y = sqrt(3/2) |dev s|`` the equivalent stress the return
+    reached (the flow stress, :mod:`.hardening`)."""
+    work = 0.0
+    for k in range(q.shape[1]):
+        d = eps_p[k] - eps_before[k]
+        if d > 0.0:
+            s11, s22, s33, s12, p, d11, d22, d33, norm2 = _deviator(q, k)
+            work += np.sqrt(1.5 * norm2) * d * area[k]
+    return work

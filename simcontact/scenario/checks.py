@@ -194,10 +194,6 @@ def _check_mapped(s: Scenario, name: str, body) -> list[str]:
     if s.solver.order == 2 and s.solver.reconstruction == "mc_thinc_bvd":  # "auto" takes MC here
         problems.append(f"solver.reconstruction: {s.solver.reconstruction!r} is not available on mapped grids "
                         f"({key}.kind = 'mapped'); allowed: 'mc' or 'auto' (which takes MC there)")
-    model = s.materials[body.material].flow_model
-    if model not in ("elastic", "ideally plastic"):
-        problems.append(f"materials.{body.material}: {model} is not available on a mapped body ({key}); "
-                        "allowed: an elastic or ideally plastic material")
     return problems
 
 

@@ -122,7 +122,11 @@ class HardeningCorrection(Stage):
     def build(sim, entry):
         body = sim.bodies[entry.target.body]
         heating = sim.built("adiabatic_heating", entry.target)
-        cls = JohnsonCookCorrection if body.material.flow_model == "Johnson–Cook" else HardeningCorrection
+        jc = body.material.flow_model == "Johnson–Cook"
+        if body.mapped:
+            cls = MappedJohnsonCookCorrection if jc else MappedHardeningCorrection
+        else:
+            cls = JohnsonCookCorrection if jc else HardeningCorrection
         return cls(entry.target, body, heating)
 
     def __init__(self, target: Target, body: GridBody, heating: "AdiabaticHeating | None" = None):
@@ -140,11 +144,14 @@ class HardeningCorrection(Stage):
         self._chunks = threads.bounds(n, threads.chunk_count(n, n))
 
     def apply(self, t: float, dt: float) -> None:
-        v = self.body.cell_volume
+        self.work["plastic_work"] += self._return(dt, self.body.cell_volume)
+
+    def _return(self, dt: float, v: float) -> float:
+        """The return of every cell; the plastic work with the cell volume ``v`` (J)."""
         works = threads.run_chunks(self.kernel, [(self._q, k0, k1, self.mu, self.law, self.table, self._eps_p,
                                                   self._yielding, self._temperature, v, dt)
                                                  for k0, k1 in self._chunks])
-        self.work["plastic_work"] += sum(works)
+        return sum(works)
 
 
 class JohnsonCookCorrection(HardeningCorrection):
@@ -162,15 +169,40 @@ class JohnsonCookCorrection(HardeningCorrection):
         self._deferred = np.zeros(n, dtype=np.int8)
         self._steps = 0
 
-    def apply(self, t: float, dt: float) -> None:
+    def _return(self, dt: float, v: float) -> float:
         self._steps += 1
         if self._steps % johnson_cook_series.REFRESH_STEPS == 0:
             johnson_cook_series.forget(self._memo)
-        v = self.body.cell_volume
         works = threads.run_chunks(self.kernel, [(self._q, k0, k1, self.mu, self.law, self._eps_p, self._yielding,
                                                   self._temperature, self._memo, self._deferred, v, dt)
                                                  for k0, k1 in self._chunks])
-        self.work["plastic_work"] += sum(works)
+        return sum(works)
+
+
+class _MappedHardeningWork:
+    """The hardening return on a mapped body, whose cells differ in area: the kernels' own sum is
+    per unit cell volume, so the plastic work is summed afresh with each cell's area from what
+    the return left, ``Y d`` per cell (``Y`` the returned equivalent stress, ``d`` the increment of
+    eps_p; :func:`..kernels.mapped_cells.area_plastic_work`)."""
+
+    def __init__(self, *args, **kw):
+        super().__init__(*args, **kw)
+        self._eps_before = np.empty_like(self._eps_p)
+
+    def apply(self, t: float, dt: float) -> None:
+        from ..kernels.mapped_cells import area_plastic_work
+
+        np.copyto(self._eps_before, self._eps_p)
+        self._return(dt, 1.0)
+        self.work["plastic_work"] += area_plastic_work(self._q, self._eps_before, self._eps_p, self.body._area_flat)
+
+
+class MappedHardeningCorrection(_MappedHardeningWork, HardeningCorrection):
+    """Linear or tabulated hardening on a mapped body (see :class:`_MappedHardeningWork`)."""
+
+
+class MappedJohnsonCookCorrection(_MappedHardeningWork, JohnsonCookCorrection):
+    """Johnson–Cook on a mapped body (see :class:`_MappedHardeningWork`)."""
 
 
 HEATING_FIELDS = (Field("temperature", "K", "temperature, room temperature plus the adiabatic heating by "

@@ -303,8 +303,8 @@ OUT_OF_RANGE = [
      "left, right, bottom, top"),
     ("mapped", ("output",), {"probes": {"p": {"body": "disk", "side": "top", "fields": ["eps_p"]}}},
      "output.probes.p.fields", "allowed: v1"),
-    ("mapped", ("materials", "steel", "flow_curve"), [[0.0, 2.0e8], [0.1, 3.0e8]], "materials.steel",
-     "allowed: an elastic or ideally plastic material"),
+    # hardening materials on mapped bodies take the block's checks
+    ("mapped", ("materials", "steel", "flow_curve"), [[0.0, 2.0e8]], "materials.steel.flow_curve", "at least 2"),
     ("1d", ("end_time",), 0.0, "end_time", "greater than 0"),
     ("1d", ("end_time",), -1.0e-6, "end_time", "greater than 0"),
     ("1d", ("materials", "steel", "density"), 0.0, "materials.steel.density", "greater than 0"),
