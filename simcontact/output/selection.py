@@ -235,7 +235,6 @@ def _mapped_probe_problems(s: Scenario, key: str, name: str, p: Probe, body) -> 
                             "holding at least one cell centroid")
     if p.fields is not None:
         allowed = body_field_names(s, p.body)
-        for n in p.fields:
-            if n not in allowed:
-                problems.append(f"{key}.fields: {n!r} is not a field of bodies.{p.body} (allowed: {', '.join(allowed)})")
+        problems += [f"{key}.fields: {n!r} is not a field of bodies.{p.body} (allowed: {', '.join(allowed)})"
+                     for n in p.fields if n not in allowed]
     return problems

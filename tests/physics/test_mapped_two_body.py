@@ -138,10 +138,10 @@ def _half_disk_on_plate(order: int, turned: bool) -> dict:
 def test_half_disk_striking_a_plate_keeps_the_contact_laws(run_data, order, turned):
     """The curved side of a mapped half-disk striking a deformable plate obliquely with friction
     0.3, turned by 90 degrees so that its arc meets the plate's left side (a pair of sides whose
-    names do not face; the unturned scene, order 1 and 2, measured the same: 1.1e-3): finite fields, penetration within the two-body bound (2e-3
-    of the smaller cell, tests/invariants.py; measured 1.1e-3), pressure >= 0, the Coulomb cone,
-    shear opposing slip, energy never above the initial (no external work), and contact pressed
-    at some points."""
+    names do not face): finite fields, penetration within the two-body bound (2e-3 of the smaller
+    cell, tests/invariants.py; measured 1.1e-3, and the same unturned at orders 1 and 2),
+    pressure >= 0, the Coulomb cone, shear opposing slip, energy never above the initial (no
+    external work), and contact pressed at some points."""
     data = _half_disk_on_plate(order, turned)
     res, tree = run_data(data)
     assert res.status == "completed", res.message
