@@ -11,6 +11,11 @@ from ..geometry.polygon import polygon_problems
 from .models import OPPOSITE, SIDES_1D, SIDES_2D, Layer, PlaneDie, PolygonDie, Scenario
 from .shapes import LevelSetDie, ProfileDie
 
+# A mapped side whose faces turn by less than this (rad) is straight: a pressure on it is allowed.
+# On a curved side (a disk under a slow all-around pressure) the mapped scheme ends 0.085-0.1 % of
+# the work above it, for 16^2 to 64^2 cells, CFL 0.45 and 0.9, orders 1 and 2, any p (the
+# watchdog's allowance); straight-sided turned and skewed grids dissipate as the rectangle does.
+STRAIGHT_SIDE_TURN = 1e-9
 # A die may touch the body at t = 0; overlapping it by more than this fraction of a cell is refused.
 OVERLAP_TOLERANCE_CELLS = 1e-3
 # A run of more steps than this never ends in practice (at a million steps per second, the rate
@@ -174,28 +179,33 @@ def _check_mapped(s: Scenario, name: str, body) -> list[str]:
         problems.append(f"solver.unsplit: true is not available on mapped grids ({key}.kind = 'mapped'); "
                         "allowed: false (the split second-order scheme)")
     for cname, c in s.contacts.items():
-        if c.is_two_body and name in (c.body, c.other_body):
-            problems.append(f"contacts.{cname}: two-body contact on a side of a mapped body ({key}) is not "
-                            "available; allowed: a rigid die against a mapped body, two-body contact between blocks")
-        elif c.body == name and getattr(s.dies[c.die], "rigid_body", None) is not None:
+        if c.is_two_body:
+            continue
+        if c.body == name and getattr(s.dies.get(c.die), "rigid_body", None) is not None:
             problems.append(f"contacts.{cname}: a die with mass (dies.{c.die}.rigid_body) against a mapped body "
                             f"({key}) is not available; allowed: a die with prescribed motion against a mapped body")
+    for side, cond in body.sides.items():
+        turn = _side_turn(X, Y, side) if cond.kind == "pressure" else 0.0
+        if turn > STRAIGHT_SIDE_TURN:
+            problems.append(f"{key}.sides.{side}.kind: 'pressure' on a curved side of a mapped body is not available "
+                            f"(its faces turn by {math.degrees(turn):.3g} deg; the mapped scheme gains about 0.1 % "
+                            "of a pressure's work on a disk); allowed: pressure on a straight side, or "
+                            "traction_table, traction, velocity, free, symmetry, periodic")
     if s.solver.order == 2 and s.solver.reconstruction == "mc_thinc_bvd":  # "auto" takes MC here
         problems.append(f"solver.reconstruction: {s.solver.reconstruction!r} is not available on mapped grids "
                         f"({key}.kind = 'mapped'); allowed: 'mc' or 'auto' (which takes MC there)")
-    model = s.materials[body.material].flow_model
-    if model not in ("elastic", "ideally plastic"):
-        problems.append(f"materials.{body.material}: {model} is not available on a mapped body ({key}); "
-                        "allowed: an elastic or ideally plastic material")
-    for pname, probe in s.output.probes.items():
-        if probe.body == name:
-            problems.append(f"output.probes.{pname}: probes on a mapped body ({key}) are not available; allowed: "
-                            "probes on layers and blocks")
-    for side, cond in body.sides.items():
-        if cond.kind in ("pressure", "traction_table"):
-            problems.append(f"{key}.sides.{side}.kind: {cond.kind!r} is not available on a mapped body; allowed: "
-                            "free, velocity, traction, symmetry, periodic")
     return problems
+
+
+def _side_turn(X, Y, side: str) -> float:
+    """The largest angle (rad) between the first face of a mapped side and any other of its
+    faces: 0 for a straight side."""
+    import numpy as np
+
+    row = {"left": (X[:, 0], Y[:, 0]), "right": (X[:, -1], Y[:, -1]),
+           "bottom": (X[0, :], Y[0, :]), "top": (X[-1, :], Y[-1, :])}[side]
+    dx, dy = np.diff(row[0]), np.diff(row[1])
+    return float(np.abs(np.arctan2(dx[0] * dy - dy[0] * dx, dx[0] * dx + dy[0] * dy)).max())
 
 
 def _check_material(name: str, m) -> list[str]:
@@ -260,7 +270,10 @@ def _check_two_body(s: Scenario, key: str, cname: str, c, claimed: dict) -> list
     sides = SIDES_1D if isinstance(other, Layer) else SIDES_2D
     if c.other_side not in sides:
         return [f"{key}.other_side: {c.other_side!r} is not a side of a {other.kind} (allowed: {', '.join(sides)})"]
-    if OPPOSITE[c.side] != c.other_side:
+    # a mapped body's side names say nothing about which way it faces: any of its sides may
+    # meet any side of the other body
+    mapped = "mapped" in (s.bodies[c.body].kind, other.kind)
+    if not mapped and OPPOSITE[c.side] != c.other_side:
         return [f"{key}.other_side: {c.other_side!r} does not face side {c.side!r} "
                 f"(allowed: {OPPOSITE[c.side]!r})"]
     problems = []

@@ -138,7 +138,11 @@ BASE_MAPPED = {
                            "left": [{"kind": "polyline", "points": [[0.0, 0.0], [0.0, 0.005]]}]},
                  "sides": {"left": {"kind": "symmetry"}}},
         "disk": {"kind": "mapped", "material": "steel", "cells": [8, 8],
-                 "shape": {"kind": "half_disk", "center": [0.0, 0.03], "radius": 0.005, "angle": 10.0}},
+                 "shape": {"kind": "half_disk", "center": [0.0, 0.03], "radius": 0.005, "angle": 10.0},
+                 # pressure and traction tables on mapped sides (a pressure on its straight side only)
+                 "sides": {"top": {"kind": "pressure", "pressure": {"times": [0.0, 1e-6], "values": [0.0, 1e8]}},
+                           "left": {"kind": "traction_table",
+                                    "traction": {"times": [0.0, 1e-6], "values": [[0.0, 0.0], [1e7, 0.0]]}}}},
     },
     "solver": {"cfl": 0.9, "order": 2},
 }
@@ -284,10 +288,23 @@ MISSING = [
 OUT_OF_RANGE = [
     # what the mapped scheme does not do yet is refused, naming the key and what is allowed
     ("mapped", ("solver", "reconstruction"), "mc_thinc_bvd", "solver.reconstruction", "allowed: 'mc'"),
-    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "point": [0.0, 0.03]}}}, "output.probes.p",
-     "probes on layers and blocks"),
-    ("mapped", ("materials", "steel", "flow_curve"), [[0.0, 2.0e8], [0.1, 3.0e8]], "materials.steel",
-     "allowed: an elastic or ideally plastic material"),
+    # a pressure on a mapped body's curved side (the half-disk's arc) is refused; on a straight one allowed
+    ("mapped", ("bodies", "disk", "sides", "bottom"), {"kind": "pressure", "pressure": {"times": [0.0, 1e-6],
+                                                                                       "values": [0.0, 1e8]}},
+     "bodies.disk.sides.bottom.kind", "allowed: pressure on a straight side"),
+    # probes on a mapped body: a point of the body, a box holding a cell centroid, [x, y]
+    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "point": [0.0, 0.04]}}}, "output.probes.p.point",
+     "allowed: a point of the body"),
+    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "point": [0.0]}}}, "output.probes.p.point",
+     "takes [x, y]"),
+    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "box": [[0.02, 0.02], [0.021, 0.021]]}}},
+     "output.probes.p.box", "allowed: a box holding at least one cell centroid"),
+    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "side": "front"}}}, "output.probes.p.side",
+     "left, right, bottom, top"),
+    ("mapped", ("output",), {"probes": {"p": {"body": "disk", "side": "top", "fields": ["eps_p"]}}},
+     "output.probes.p.fields", "allowed: v1"),
+    # hardening materials on mapped bodies take the block's checks
+    ("mapped", ("materials", "steel", "flow_curve"), [[0.0, 2.0e8]], "materials.steel.flow_curve", "at least 2"),
     ("1d", ("end_time",), 0.0, "end_time", "greater than 0"),
     ("1d", ("end_time",), -1.0e-6, "end_time", "greater than 0"),
     ("1d", ("materials", "steel", "density"), 0.0, "materials.steel.density", "greater than 0"),
@@ -499,8 +516,14 @@ CROSS_TABLE = [
         low={"kind": "level_set", "shape": {"kind": "circle", "center": [0.005, 0.0], "radius": 0.001}}),
      "dies.low: overlaps bodies.block"),
     ("mapped", lambda d: d["bodies"]["disk"]["shape"].update(center=[0.005, 0.004]), "bodies.lens, bodies.disk"),
-    ("mapped", lambda d: d.update(dies={"wall": {"kind": "half_plane", "point": [0, 0], "normal": [0, 1]}},
-                                  contacts={"c": {"body": "disk", "side": "bottom", "other_body": "lens", "other_side": "top"}}), "contacts.c"),
+    # two-body contact on mapped sides: any pair of sides may meet, but a contact side takes no
+    # boundary condition and a side is claimed once
+    ("mapped", lambda d: d.update(contacts={"c": {"body": "disk", "side": "bottom", "other_body": "lens",
+                                                  "other_side": "left"}}),
+     "contacts.c.other_side: bodies.lens.sides.left also sets a boundary condition"),
+    ("mapped", lambda d: d.update(contacts={"c": {"body": "disk", "side": "bottom", "other_body": "lens", "other_side": "top"},
+                                            "d": {"body": "lens", "side": "top", "other_body": "disk", "other_side": "left"}}),
+     "contacts.d.side: lens.top is already the contact side of contacts.c"),
 ]
 
 
@@ -635,6 +658,30 @@ def test_unreadable_files(tmp_path, monkeypatch, content, expect):
     elif content is not None:
         path.write_bytes(content)
     _refused(tmp_path, monkeypatch, path, expect)
+
+
+@pytest.mark.parametrize("mesh, expect", [
+    (None, "bodies.disk.shape.path: cannot read 'grid.msh': no such file"),
+    ("garbage", "bodies.disk.shape.path: cannot read 'grid.msh' as a gmsh mesh"),
+    ("triangles", "bodies.disk.shape.path: 'grid.msh' holds 3-node triangles; allowed: 4-node quadrilaterals"),
+    ("folded", "bodies.disk.shape: cell (i=4, j=2) near (0.01, 0.0085) m is folded or inverted"),
+], ids=["missing", "garbage", "triangles", "folded"])
+def test_bad_gmsh_meshes(tmp_path, monkeypatch, mesh, expect):
+    """A mapped body's gmsh mesh that is missing, not a mesh, not of quadrilaterals, or has a
+    folded cell (a node moved past the row above it) is refused, naming the key and the place."""
+    from ..geometry.test_gmsh_grids import RECTANGLE, write_transfinite_mesh
+
+    path = tmp_path / "grid.msh"
+    if mesh == "garbage":
+        path.write_text("not a mesh\n")
+    elif mesh == "triangles":
+        write_transfinite_mesh(path, RECTANGLE, (8, 4), recombine=False)
+    elif mesh == "folded":
+        write_transfinite_mesh(path, RECTANGLE, (8, 4), move=((0.01, 0.005), (0.01, 0.0085)))
+    data = _scene("mapped")
+    data["bodies"]["disk"]["shape"] = {"kind": "file", "path": "grid.msh"}
+    data["bodies"]["disk"].pop("cells")
+    _refused(tmp_path, monkeypatch, _write_scene(tmp_path, data), expect)
 
 
 # --------------------------------------------------------------------------- --set
