@@ -52,9 +52,17 @@ class GridBody:
     temperature: np.ndarray | None = None
     #: a body-fitted grid (:class:`simcontact.mapped_bodies.MappedGridBody`) or the rectangle
     mapped = False
+    #: a grid that moves with the material (:class:`simcontact.moving_bodies.MovingGridBody`)
+    moving = False
 
     @classmethod
-    def from_model(cls, name: str, model: Layer | Block, material: Material) -> "GridBody":
+    def from_model(cls, name: str, model: Layer | Block, material: Material, moving: bool = False) -> "GridBody":
+        """The body of ``model``; ``moving``: on the moving grid of the finite-deformation mode
+        (:mod:`simcontact.moving_bodies`)."""
+        if moving:
+            from .moving_bodies import MovingGridBody
+
+            return MovingGridBody.from_model_moving(name, model, material)
         if model.kind == "mapped":
             from .mapped_bodies import MappedGridBody
 

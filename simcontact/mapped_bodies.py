@@ -37,7 +37,11 @@ class MappedGridBody(GridBody):
 
     @classmethod
     def from_mapped_model(cls, name: str, model, material: Material) -> "MappedGridBody":
-        X, Y = mapped_nodes(model)
+        return cls.from_nodes(name, model, material, *mapped_nodes(model))
+
+    @classmethod
+    def from_nodes(cls, name: str, model, material: Material, X: np.ndarray, Y: np.ndarray) -> "MappedGridBody":
+        """The body of ``model`` (its velocity, wave, sides) on the grid of nodes ``X, Y``."""
         geo = GridGeometry.of(X, Y)
         nx, ny = geo.cells
         q = np.zeros((NQ, ny, nx))

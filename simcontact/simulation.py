@@ -23,6 +23,7 @@ import numpy as np
 
 from .bodies import GridBody
 from .plan import Plan, PlanEntry
+from .scenario.kinematics import is_finite
 from .scenario.models import Scenario
 from .state import V1, V2
 from .stages import registry
@@ -89,7 +90,8 @@ class Simulation:
     def __init__(self, scenario: Scenario, plan: Plan):
         self.scenario = scenario
         self.plan = plan
-        self.bodies = {name: GridBody.from_model(name, b, scenario.materials[b.material])
+        finite = is_finite(scenario)
+        self.bodies = {name: GridBody.from_model(name, b, scenario.materials[b.material], moving=finite)
                        for name, b in scenario.bodies.items()}
         self.t = 0.0  # what the stages see: the step lengths summed as the steps go (kept as it was)
         self.step = 0
@@ -119,6 +121,10 @@ class Simulation:
         self.sequences = sequences.pop()
         c1_max = max(b.material.c1 for b in self.bodies.values())
         self.dt_max = scenario.solver.cfl * min(b.min_spacing for b in self.bodies.values()) / c1_max
+        #: the stages that move a grid (finite mode): each gives its body's next time step
+        self.moving_grids = [st for st in stages if hasattr(st, "next_time_step")]
+        if self.moving_grids:
+            self.dt_max = min(st.next_time_step for st in self.moving_grids)
 
     # ------------------------------------------------------------------ building
     def built(self, stage: str, target: Target):
@@ -146,6 +152,8 @@ class Simulation:
                 sweep.sweep(sweep_axis, dt)
         for stage in self.post:
             stage.apply(t, dt)
+        if self.moving_grids:  # the next step from the smallest current cell
+            self.dt_max = min(st.next_time_step for st in self.moving_grids)
         self.step += 1
         self.t = t + dt
         self.clock.add(dt)

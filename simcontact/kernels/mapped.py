@@ -23,7 +23,8 @@ rectangle's scheme to round-off.
 
 Geometry arguments come grouped: ``grid = (xi_ln, eta_ln, inv_area)``, ``xi_ln`` (3, ny, nx + 1)
 the xi faces' unit normal (two rows) and length (third row), ``eta_ln`` (3, ny + 1, nx) the eta
-faces', ``inv_area`` (ny, nx) 1/m^2. Face scratch rows hold per face
+faces', ``inv_area`` (ny, nx) 1/m^2 (or, on the moving grid of the finite-deformation mode, (2, ny, nx)
+with each cell's 1/rho: :func:`cell_factors`). Face scratch rows hold per face
 ``(L T1, L T2, F11, F22, F12, F33)``: the flux terms already times the face length.
 """
 
@@ -33,6 +34,25 @@ from ..state import S11, S12, S22, S33, V1, V2
 from .godunov import _impedances
 
 NF = 6  # flux terms per face
+
+
+@njit(cache=True, error_model="numpy")
+def cell_factors(inv_area, inv_rho, dt, j, i):
+    """``(dt / A, 1 / rho)`` of cell (j, i): ``inv_area`` (ny, nx) 1/m^2 with the body's one
+    ``inv_rho`` (a fixed grid), or (2, ny, nx) holding 1/A and each cell's own 1/rho (the moving
+    grid of the finite-deformation mode, :mod:`.finite`, whose density follows the cell's area).
+    The array's rank picks the branch when the kernel is compiled (numba prunes the other)."""
+    if inv_area.ndim == 3:
+        return dt * inv_area[0, j, i], inv_area[1, j, i]
+    return dt * inv_area[j, i], inv_rho
+
+
+@njit(cache=True, error_model="numpy")
+def cell_inv_area(inv_area, j, i):
+    """``1 / A`` of cell (j, i) (1/m^2) from either layout of :func:`cell_factors`."""
+    if inv_area.ndim == 3:
+        return inv_area[0, j, i]
+    return inv_area[j, i]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -153,10 +173,10 @@ def mapped_x_rows(q, j0, j1, mat, grid, dt, x_sides, faces):
             v1, v2, T1, T2 = _face_star(q, j, i - 1, j, i, n1, n2, zz)
             _store_flux(faces, i, v1, v2, T1, T2, n1, n2, ln, lam, mu)
         for i in range(nx):
-            dt_a = dt * inv_area[j, i]
+            dt_a, ir = cell_factors(inv_area, inv_rho, dt, j, i)
             g1 = xi_ln[2, j, i + 1] * xi_ln[0, j, i + 1] - xi_ln[2, j, i] * xi_ln[0, j, i]
             g2 = xi_ln[2, j, i + 1] * xi_ln[1, j, i + 1] - xi_ln[2, j, i] * xi_ln[1, j, i]
-            _update_cell(q, j, i, faces, i, faces, i + 1, g1, g2, dt_a, inv_rho, lam, mu)
+            _update_cell(q, j, i, faces, i, faces, i + 1, g1, g2, dt_a, ir, lam, mu)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -227,7 +247,8 @@ def _update_row_eta(q, j, nx, eta_ln, inv_area, fa, fb, dt, inv_rho, lam, mu):
     for i in range(nx):
         g1 = eta_ln[2, j + 1, i] * eta_ln[0, j + 1, i] - eta_ln[2, j, i] * eta_ln[0, j, i]
         g2 = eta_ln[2, j + 1, i] * eta_ln[1, j + 1, i] - eta_ln[2, j, i] * eta_ln[1, j, i]
-        _update_cell(q, j, i, fa, i, fb, i, g1, g2, dt * inv_area[j, i], inv_rho, lam, mu)
+        dt_a, ir = cell_factors(inv_area, inv_rho, dt, j, i)
+        _update_cell(q, j, i, fa, i, fb, i, g1, g2, dt_a, ir, lam, mu)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")

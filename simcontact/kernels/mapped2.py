@@ -28,7 +28,7 @@ from numba import njit
 from ..state import S11, S12, S22, S33, V1, V2
 from .godunov import _impedances
 from .godunov2 import PL, PR, SL, SR, _phi
-from .mapped import NF, _face_star, _store_flux, _update_cell, face_impedances
+from .mapped import NF, _face_star, _store_flux, _update_cell, cell_factors, cell_inv_area, face_impedances
 
 
 def x_scratch(nx: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -176,7 +176,7 @@ def mapped2_x_rows(q, j0, j1, mat, grid, dt, x_sides, limiter, periodic, scratch
         # ---- limited corrections of the interior faces (and the seam)
         # (the limiter in a loop of its own, which vectorises, then the corrections' flux terms)
         for i in range(1, nx):
-            r = dt * xi_ln[2, j, i] * 0.5 * (inv_area[j, i - 1] + inv_area[j, i])
+            r = dt * xi_ln[2, j, i] * 0.5 * (cell_inv_area(inv_area, j, i - 1) + cell_inv_area(inv_area, j, i))
             k1 = 0.5 * c1 * (1.0 - r * c1)
             k2 = 0.5 * c2 * (1.0 - r * c2)
             cw[PL, i] = k1 * _phi(limiter, wv[PL, i + 1], wv[PL, i]) * wv[PL, i]
@@ -187,17 +187,17 @@ def mapped2_x_rows(q, j0, j1, mat, grid, dt, x_sides, limiter, periodic, scratch
             _add_correction(f, i, xi_ln[0, j, i], xi_ln[1, j, i], xi_ln[2, j, i], cw[PL, i], cw[PR, i], cw[SL, i],
                             cw[SR, i], rho, z1, z2, ratio)
         if periodic:
-            inv_ab = 0.5 * (inv_area[j, nx - 1] + inv_area[j, 0])
+            inv_ab = 0.5 * (cell_inv_area(inv_area, j, nx - 1) + cell_inv_area(inv_area, j, 0))
             _correct_face(f, 0, wv, wv, wv, (nx - 1, 0, 1), xi_ln[0, j, 0], xi_ln[1, j, 0], xi_ln[2, j, 0],
                           inv_ab, dt, c1, c2, limiter, rho, z1, z2, ratio)
             for p in range(NF):
                 f[p, nx] = f[p, 0]
         # ---- update
         for i in range(nx):
-            dt_a = dt * inv_area[j, i]
+            dt_a, ir = cell_factors(inv_area, inv_rho, dt, j, i)
             g1 = xi_ln[2, j, i + 1] * xi_ln[0, j, i + 1] - xi_ln[2, j, i] * xi_ln[0, j, i]
             g2 = xi_ln[2, j, i + 1] * xi_ln[1, j, i + 1] - xi_ln[2, j, i] * xi_ln[1, j, i]
-            _update_cell(q, j, i, f, i, f, i + 1, g1, g2, dt_a, inv_rho, lam, mu)
+            _update_cell(q, j, i, f, i, f, i + 1, g1, g2, dt_a, ir, lam, mu)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -257,7 +257,7 @@ def _y_fluxes(q, g, mat, grid, dt, y_sides, limiter, periodic, w_lo, w_here, w_h
         hi = g if g < ny else 0
         # (the limiter in a loop of its own, which vectorises, then the corrections' flux terms)
         for i in range(nx):
-            r = dt * eta_ln[2, g, i] * 0.5 * (inv_area[lo, i] + inv_area[hi, i])
+            r = dt * eta_ln[2, g, i] * 0.5 * (cell_inv_area(inv_area, lo, i) + cell_inv_area(inv_area, hi, i))
             k1 = 0.5 * c1 * (1.0 - r * c1)
             k2 = 0.5 * c2 * (1.0 - r * c2)
             cw[PL, i] = k1 * _phi(limiter, w_hi[PL, i], w_here[PL, i]) * w_here[PL, i]
@@ -329,10 +329,10 @@ def mapped2_y_rows(q, j0, j1, mat, grid, dt, y_sides, limiter, periodic, ends, s
             _y_fluxes(q, g, mat, grid, dt, y_sides, limiter, periodic, waves[(g - 1) % 3], waves[g % 3],
                       waves[(g + 1) % 3], fb, cw)
         for i in range(nx):
-            dt_a = dt * inv_area[j, i]
+            dt_a, ir = cell_factors(inv_area, inv_rho, dt, j, i)
             g1 = eta_ln[2, j + 1, i] * eta_ln[0, j + 1, i] - eta_ln[2, j, i] * eta_ln[0, j, i]
             g2 = eta_ln[2, j + 1, i] * eta_ln[1, j + 1, i] - eta_ln[2, j, i] * eta_ln[1, j, i]
-            _update_cell(q, j, i, fa, i, fb, i, g1, g2, dt_a, inv_rho, lam, mu)
+            _update_cell(q, j, i, fa, i, fb, i, g1, g2, dt_a, ir, lam, mu)
         fa = fb
 
 

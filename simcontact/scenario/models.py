@@ -646,10 +646,23 @@ class Solver(_Model):
                                       "(corner transport) instead of alternating x, y sweeps: no splitting error, "
                                       "about 1.65x the time per step")
 
+    kinematics: Literal["small", "finite"] = Field(
+        default="small", description='"small": small strain on the undeformed grid; "finite": updated Lagrangian, '
+                                     "the grid nodes move with the material, the geometry, density and time step "
+                                     "follow the current grid, Jaumann stress rate (2D plane strain, split scheme; "
+                                     "docs/finite-deformation.md)")
+
     @model_validator(mode="after")
     def _unsplit_is_second_order(self) -> "Solver":
         if self.unsplit and self.order != 2:
             raise ValueError("unsplit = true needs order = 2 (the first-order scheme is split)")
+        if self.kinematics == "finite":
+            if self.unsplit:
+                raise ValueError('kinematics = "finite" runs the split scheme of the mapped grid only: set '
+                                 "unsplit = false")
+            if self.reconstruction == "mc_thinc_bvd":
+                raise ValueError('kinematics = "finite": reconstruction = "mc_thinc_bvd" is not built for moving '
+                                 'grids; allowed: "mc" or "auto" (which takes MC there)')
         if self.reconstruction == "mc_thinc_bvd":
             if self.order != 2:
                 raise ValueError('reconstruction = "mc_thinc_bvd" needs order = 2 (it reconstructs the '

@@ -12,6 +12,7 @@ gains little and pays 2-3x MC's cost per cell-step.
 
 from __future__ import annotations
 
+from .kinematics import on_mapped_grid
 from .models import Scenario
 
 THINC_BVD = "mc_thinc_bvd"
@@ -35,8 +36,7 @@ def uses_thinc_bvd(s: Scenario, body: str) -> bool:
         return False
     if sv.reconstruction == THINC_BVD:
         return True
-    b = s.bodies[body]
-    return _auto_applies(s) and getattr(b, "kind", None) != "mapped" and touches_rigid_die(s, body)
+    return _auto_applies(s) and not on_mapped_grid(s, body) and touches_rigid_die(s, body)
 
 
 def auto_reason(s: Scenario, body: str) -> str:
@@ -48,8 +48,9 @@ def auto_reason(s: Scenario, body: str) -> str:
         return 'solver.reconstruction = "auto": the body touches a rigid die, whose release THINC-BVD keeps sharp'
     if not touches_rigid_die(s, body):
         why = "the body touches no rigid die"
-    elif getattr(s.bodies[body], "kind", None) == "mapped":
-        why = "THINC-BVD is not built for mapped grids"
+    elif on_mapped_grid(s, body):
+        why = ("THINC-BVD is not built for moving grids" if s.bodies[body].kind != "mapped"
+               else "THINC-BVD is not built for mapped grids")
     elif sv.unsplit:
         why = "THINC-BVD is not built for the unsplit scheme"
     else:

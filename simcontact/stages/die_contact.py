@@ -61,9 +61,9 @@ class DieContact(ContactStage):
         dynamics = sim.built("die_dynamics", DieTarget(c.die))
         die = RigidDie(s.dies[c.die], facing_side=c.side, motion=dynamics)
         body = sim.bodies[c.body]
-        stage = (MappedDieContact if body.mapped else DieContact)(entry.target, body, c.side, die,
-                                                                  sim.built("coulomb_friction", entry.target), s.solver,
-                                                                  subcell=subcell_release(s, c.body))
+        kind = MovingDieContact if body.moving else MappedDieContact if body.mapped else DieContact
+        stage = kind(entry.target, body, c.side, die, sim.built("coulomb_friction", entry.target), s.solver,
+                     subcell=subcell_release(s, c.body))
         if dynamics is not None:
             dynamics.attach(stage)
         return stage
@@ -165,8 +165,13 @@ class MappedDieContact(DieContact):
         s = self.side
         np.add(s.x, self.u_face[0], out=self._x)
         np.add(s.y, self.u_face[1], out=self._y)
+        self._solve(t, dt, self._x, self._y)
+
+    def _solve(self, t: float, dt: float, x, y) -> None:
+        """The contact solve of the step with the side's points at ``x``, ``y`` (m)."""
+        s = self.side
         p = self.points
-        self.die.gaps(self._x, self._y, t, p.gap, self.n_hat, self.v_die, dt)
+        self.die.gaps(x, y, t, p.gap, self.n_hat, self.v_die, dt)
         res = self._kernel(self.body.q, s.code, s.normals, s.lengths, s.face_state_velocity, s.face_state_traction,
                            self.z1, self.z2, p.gap, self._overlap0, self.n_hat, self.v_die, dt, self.f, self.eps,
                            self.tau, self.max_outer, self.max_inner, self.diagonal, s.velocity, s.traction,
@@ -179,3 +184,12 @@ class MappedDieContact(DieContact):
         self.max_iterations = max(self.max_iterations, max_it)
         self.unconverged += unconverged
         self.total_iterations += iterations
+
+
+class MovingDieContact(MappedDieContact):
+    """Die contact on a side of a body whose grid moves (finite mode): the points are the current
+    face centres, normals and lengths, which :class:`.finite.GridMotion` keeps (the faces'
+    displacement is already in them)."""
+
+    def apply(self, t: float, dt: float) -> None:
+        self._solve(t, dt, self.side.x, self.side.y)

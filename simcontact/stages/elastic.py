@@ -14,6 +14,7 @@ from ..kernels.godunov2_bvd import TILE, x2_rows_bvd, y2_faces_bvd, y2_rows_bvd
 from ..kernels.limiters import LIMITER_CODES
 from ..kernels.unsplit2 import FIX_NONE, FIX_SYMMETRY, FIX_TRACTION, FIX_VELOCITY, unsplit_step
 from ..scenario.models import Layer
+from ..scenario.kinematics import on_mapped_grid
 from ..scenario.reconstruction import auto_reason, uses_thinc_bvd
 from ..state import NAMES
 from .base import Stage
@@ -85,7 +86,7 @@ class ElasticUpdate(Stage):
     def needs(s):
         out = []
         for name, body in s.bodies.items():
-            if body.kind == "mapped":  # the mapped grid's own update (stages/mapped.py)
+            if on_mapped_grid(s, name):  # the mapped grid's own update (stages/mapped.py)
                 continue
             if s.solver.order == 1:
                 order = "first-order"

@@ -10,6 +10,7 @@ from .. import threads
 from ..kernels.limiters import LIMITER_CODES
 from ..kernels.mapped import NF, mapped_march_rows, mapped_x_rows, mapped_y_faces
 from ..mapped_bodies import MappedGridBody
+from ..scenario.kinematics import on_mapped_grid
 from .base import Stage
 from .elastic import STATE_FIELDS, periodic_axes, step_sequences
 from .registry import stage_kind
@@ -21,8 +22,8 @@ _SWEEP_AXIS = {"x": "x", "y": "y"}
 
 
 def mapped_bodies(s):
-    """Names of the scenario's bodies on mapped grids."""
-    return [name for name, b in s.bodies.items() if b.kind == "mapped"]
+    """Names of the scenario's bodies on mapped grids (every 2D body of a finite scene)."""
+    return [name for name in s.bodies if on_mapped_grid(s, name)]
 
 
 @stage_kind("mapped_elastic_update", "elastic Godunov update on a mapped grid", section="body", rank=0,
@@ -41,7 +42,10 @@ class MappedElasticUpdate(Stage):
         for name in mapped_bodies(s):
             b = s.bodies[name]
             cells = f"{b.cells[0]}x{b.cells[1]}" if b.cells is not None else "file-given"
-            out.append((BodyTarget(name), f"bodies.{name}.kind = 'mapped' ({b.shape.kind}, {cells} cells): "
+            what = (f"bodies.{name}.kind = 'mapped' ({b.shape.kind}, {cells} cells)" if b.kind == "mapped" else
+                    f"bodies.{name} (block, {cells} cells) with solver.kinematics = 'finite': its rectangle's grid, "
+                    "moving")
+            out.append((BodyTarget(name), f"{what}: "
                         f"{order} Godunov scheme in each face's normal frame, fluxes x face length / cell area, "
                         f"split x, y; CFL {s.solver.cfl}"))
         return out

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from ..bodies import GridBody
 from ..kernels.godunov import x_rows
+from ..scenario.kinematics import on_mapped_grid
 from .elastic import ElasticUpdate, periodic_axes
 from .registry import stage_kind
 from .targets import BodyTarget, Target
@@ -33,7 +34,7 @@ class FirstOrderMarch(ElasticUpdate):
             return []
         return [(BodyTarget(name), "2D, solver.order = 1: the x and y sweeps and the stages below in one pass "
                  "over the state, on each row while it is in cache (equal to separate passes to round-off)")
-                for name, b in s.bodies.items() if b.kind != "mapped"]
+                for name in s.bodies if not on_mapped_grid(s, name)]
 
     @staticmethod
     def build(sim, entry):
