@@ -61,17 +61,17 @@ class MovingGridBody(MappedGridBody):
         for side in self.sides.values():
             side.normals = np.ascontiguousarray(side.normals.copy())
             side.lengths = np.ascontiguousarray(side.lengths.copy())
-        self.quality = grid_geometry(self.nodes, self.mass, xi_ln, eta_ln, self.inv, self.area, self.h_cell)
+        self.centroids = np.zeros((2, ny, nx))
+        self.quality = grid_geometry(self.nodes, self.mass, xi_ln, eta_ln, self.inv, self.area, self.h_cell,
+                                     self.centroids)
         self.node_velocity = np.zeros((2, ny + 1, nx + 1))
         self.node_step_velocity = np.zeros((2, ny + 1, nx + 1))
-        # the sides' faces have no velocity before the first step: the initial cell velocities
-        for name, side in self.sides.items():
-            side.velocity[...] = self._side_cell_velocity(name)
-        node_velocities(self.q, self.mass, xi_ln, eta_ln, self.side_velocities(), self.node_velocity)
+        self.start_node_velocities()
 
-    def _side_cell_velocity(self, side: str) -> np.ndarray:
-        v = self.q[:2]
-        return {"left": v[:, :, 0], "right": v[:, :, -1], "bottom": v[:, 0, :], "top": v[:, -1, :]}[side]
+    def start_node_velocities(self) -> None:
+        """The node velocities of the cells' velocities as they are (at t = 0, or after a test
+        sets the state): the start of the first step's trapezoidal rule."""
+        node_velocities(self.q, self.mass, self.centroids, self.nodes, self.node_velocity)
 
     def side_velocities(self):
         s = self.sides

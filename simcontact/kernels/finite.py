@@ -9,16 +9,20 @@ corners counter-clockwise are ``(j, i), (j, i + 1), (j + 1, i + 1), (j + 1, i)``
 
 The node velocity rule::
 
-    interior node:  v = sum m_c v_c / sum m_c        over its four cells (mass m_c = rho0 A0)
-    side node:      v = sum L_f w_f / sum L_f        over its two side faces (w_f: the face's
-                                                     velocity from its boundary stage or contact)
-    corner node:    the same over the two faces of the two sides that meet there
+    every node:  the linear field fitted (least squares, weighted by the cells' masses rho0 A0)
+                 to the velocities of the 2 x 2 cells nearest to it (its four cells inside; at a
+                 side the two beside it and the two inward of them; at a corner the corner's
+                 2 x 2 block), evaluated at the node; at the step's start and end, averaged
+    side node:   its normal part replaced by the normal velocity of its two side faces
+                 (interpolated to the node; w_f the face's velocity over the step from its boundary stage
+                 or contact solve; n the node's normal, of the faces' L n summed)
 
-The mass-weighted average is exact for a uniform motion and (on a uniform grid) for a linear
-one, so a rigid rotation turns the grid rigidly; a side node takes the velocity the boundary
-condition itself gives its faces (the Riemann solution at the side: a prescribed velocity moves
-the side exactly with it, a die contact moves it with the contact solution), which the cell
-average would only approximate half a cell inside the body.
+The fit is exact for a linear velocity field on any grid (a rigid rotation turns the grid
+rigidly, to the time integration's (omega dt)^2 per radian); on a uniform grid inside it is the
+mass-weighted average of the four cells. The faces' normal velocity is what the boundary
+condition imposes (a prescribed velocity, a die's non-penetration); their tangential velocity is
+their cell's, half a cell inward, which would let a spinning body's sides slide against the
+interior, so the tangential part comes from the fit.
 """
 
 import numpy as np
@@ -28,76 +32,126 @@ from ..state import S11, S12, S22, S33, V1, V2
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def node_velocities(q, mass, xi_ln, eta_ln, sides, out):
-    """Node velocities (m/s) into ``out`` (2, ny + 1, nx + 1) by the rule of the module
-    docstring. ``q`` (NQ, ny, nx); ``mass`` (ny, nx) kg/m; ``xi_ln``, ``eta_ln`` the current
-    face normals and lengths (:mod:`.mapped`); ``sides = (w_left, w_right, w_bottom, w_top)``,
-    each (2, n_faces) m/s."""
+def node_velocities(q, mass, centroids, nodes, out):
+    """Node velocities (m/s) of the cells' velocities into ``out`` (2, ny + 1, nx + 1): the
+    mass-weighted least-squares linear fit of the 2 x 2 cells nearest to each node, at the node
+    (module docstring). ``q`` (NQ, ny, nx); ``mass`` (ny, nx) kg/m; ``centroids`` (2, ny, nx) and
+    ``nodes`` (2, ny + 1, nx + 1) the current ones, m."""
     ny, nx = q.shape[1], q.shape[2]
-    w_left, w_right, w_bottom, w_top = sides
-    for j in range(1, ny):
-        for i in range(1, nx):
-            m00 = mass[j - 1, i - 1]
-            m01 = mass[j - 1, i]
-            m10 = mass[j, i - 1]
-            m11 = mass[j, i]
-            inv = 1.0 / (m00 + m01 + m10 + m11)
-            for c in range(2):
-                out[c, j, i] = inv * (m00 * q[V1 + c, j - 1, i - 1] + m01 * q[V1 + c, j - 1, i]
-                                      + m10 * q[V1 + c, j, i - 1] + m11 * q[V1 + c, j, i])
-    for j in range(1, ny):  # left (i = 0) and right (i = nx) sides: xi faces j - 1, j
-        la, lb = xi_ln[2, j - 1, 0], xi_ln[2, j, 0]
-        ra, rb = xi_ln[2, j - 1, nx], xi_ln[2, j, nx]
-        for c in range(2):
-            out[c, j, 0] = (la * w_left[c, j - 1] + lb * w_left[c, j]) / (la + lb)
-            out[c, j, nx] = (ra * w_right[c, j - 1] + rb * w_right[c, j]) / (ra + rb)
-    for i in range(1, nx):  # bottom (j = 0) and top (j = ny) sides: eta faces i - 1, i
-        ba, bb = eta_ln[2, 0, i - 1], eta_ln[2, 0, i]
-        ta, tb = eta_ln[2, ny, i - 1], eta_ln[2, ny, i]
-        for c in range(2):
-            out[c, 0, i] = (ba * w_bottom[c, i - 1] + bb * w_bottom[c, i]) / (ba + bb)
-            out[c, ny, i] = (ta * w_top[c, i - 1] + tb * w_top[c, i]) / (ta + tb)
-    # corners: the end faces of the two sides that meet there
-    _corner(out, 0, 0, xi_ln[2, 0, 0], w_left, 0, eta_ln[2, 0, 0], w_bottom, 0)
-    _corner(out, 0, nx, xi_ln[2, 0, nx], w_right, 0, eta_ln[2, 0, nx - 1], w_bottom, nx - 1)
-    _corner(out, ny, 0, xi_ln[2, ny - 1, 0], w_left, ny - 1, eta_ln[2, ny, 0], w_top, 0)
-    _corner(out, ny, nx, xi_ln[2, ny - 1, nx], w_right, ny - 1, eta_ln[2, ny, nx - 1], w_top, nx - 1)
+    for j in range(ny + 1):
+        j0 = min(max(j - 1, 0), ny - 2)
+        for i in range(nx + 1):
+            i0 = min(max(i - 1, 0), nx - 2)
+            _fit_node(q, mass, centroids, nodes[0, j, i], nodes[1, j, i], j0, i0, out, j, i)
 
 
 @njit(cache=True, inline="always")
-def _corner(out, j, i, la, wa, ka, lb, wb, kb):
-    for c in range(2):
-        out[c, j, i] = (la * wa[c, ka] + lb * wb[c, kb]) / (la + lb)
+def _fit_node(q, mass, centroids, px, py, j0, i0, out, j, i):
+    """``out[:, j, i]``: at (px, py) the weighted least-squares linear fit ``v = a + B d`` (``d``
+    from the point) of the cells ``j0 .. j0 + 1``, ``i0 .. i0 + 1``: ``a = (r0 - s.M^-1 r) / (S -
+    s.M^-1 s)`` with ``S = sum w``, ``s = sum w d``, ``M = sum w d d^T``, ``r0 = sum w v``, ``r =
+    sum w d v``."""
+    S = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    m11 = 0.0
+    m12 = 0.0
+    m22 = 0.0
+    a0 = 0.0
+    a1 = 0.0
+    b0 = 0.0
+    b1 = 0.0
+    c0 = 0.0
+    c1 = 0.0
+    for jj in range(j0, j0 + 2):
+        for ii in range(i0, i0 + 2):
+            w = mass[jj, ii]
+            d1 = centroids[0, jj, ii] - px
+            d2 = centroids[1, jj, ii] - py
+            u = q[V1, jj, ii]
+            v = q[V2, jj, ii]
+            S += w
+            s1 += w * d1
+            s2 += w * d2
+            m11 += w * d1 * d1
+            m12 += w * d1 * d2
+            m22 += w * d2 * d2
+            a0 += w * u
+            a1 += w * v
+            b0 += w * d1 * u
+            b1 += w * d2 * u
+            c0 += w * d1 * v
+            c1 += w * d2 * v
+    inv_det = 1.0 / (m11 * m22 - m12 * m12)
+    # g = M^-1 s
+    g1 = (m22 * s1 - m12 * s2) * inv_det
+    g2 = (m11 * s2 - m12 * s1) * inv_det
+    den = 1.0 / (S - (g1 * s1 + g2 * s2))
+    out[0, j, i] = (a0 - (g1 * b0 + g2 * b1)) * den
+    out[1, j, i] = (a1 - (g1 * c0 + g2 * c1)) * den
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def move_nodes(nodes, v_start, v_end, dt, v_mid):
-    """Advance the nodes by one step of ``dt`` (s), in place: interior nodes by the trapezoidal
-    rule ``x += dt (v_start + v_end) / 2`` (their velocities at the step's start and end, so a
-    rigid rotation moves them along the chord: second order), side nodes by ``dt v_end`` (the
-    faces' velocities over the step). ``v_mid`` (2, ny + 1, nx + 1) receives the velocity each
-    node moved with; ``v_start`` is overwritten by ``v_end`` (the next step's start)."""
-    ny1, nx1 = nodes.shape[1], nodes.shape[2]
+def step_node_velocities(v_start, v_end, xi_ln, eta_ln, sides, v_mid):
+    """The velocity each node moves with over the step into ``v_mid`` (2, ny + 1, nx + 1):
+    ``(v_start + v_end) / 2`` of the fits at the step's start and end (the trapezoidal rule: a
+    rigid rotation moves a node along its chord), the side nodes' normal part replaced by their
+    faces' (``sides = (w_left, w_right, w_bottom, w_top)`` (2, n_faces) m/s, the faces'
+    velocities over the step; ``xi_ln``, ``eta_ln`` the current normals and lengths). Then
+    ``v_start = v_end`` (the next step's start)."""
+    ny1, nx1 = v_mid.shape[1], v_mid.shape[2]
+    ny, nx = ny1 - 1, nx1 - 1
     for j in range(ny1):
-        side_row = j == 0 or j == ny1 - 1
         for i in range(nx1):
             for c in range(2):
-                if side_row or i == 0 or i == nx1 - 1:
-                    v = v_end[c, j, i]
-                else:
-                    v = 0.5 * (v_start[c, j, i] + v_end[c, j, i])
-                v_mid[c, j, i] = v
+                v_mid[c, j, i] = 0.5 * (v_start[c, j, i] + v_end[c, j, i])
                 v_start[c, j, i] = v_end[c, j, i]
-                nodes[c, j, i] += dt * v
+    w_left, w_right, w_bottom, w_top = sides
+    for j in range(1, ny):  # left (i = 0) and right (i = nx): xi faces j - 1, j (grid normal to +i)
+        _side_normal(v_mid, j, 0, -1.0, xi_ln, j - 1, 0, j, 0, w_left, j - 1, j)
+        _side_normal(v_mid, j, nx, 1.0, xi_ln, j - 1, nx, j, nx, w_right, j - 1, j)
+    for i in range(1, nx):  # bottom (j = 0) and top (j = ny): eta faces i - 1, i (grid normal to +j)
+        _side_normal(v_mid, 0, i, -1.0, eta_ln, 0, i - 1, 0, i, w_bottom, i - 1, i)
+        _side_normal(v_mid, ny, i, 1.0, eta_ln, ny, i - 1, ny, i, w_top, i - 1, i)
+
+
+@njit(cache=True, inline="always")
+def _side_normal(v, j, i, sgn, ln, fja, fia, fjb, fib, w, ka, kb):
+    """Side node (j, i) between the side faces a = ``ln[:, fja, fia]`` and b (normals and lengths
+    of :mod:`.mapped`, ``sgn`` turns them outward; velocities ``w[:, ka]``, ``w[:, kb]``): its
+    normal velocity (along the normal of the faces' ``L n`` summed) replaced by the faces',
+    interpolated to the node."""
+    la = ln[2, fja, fia]
+    lb = ln[2, fjb, fib]
+    m1 = la * ln[0, fja, fia] + lb * ln[0, fjb, fib]
+    m2 = la * ln[1, fja, fia] + lb * ln[1, fjb, fib]
+    inv = sgn / np.sqrt(m1 * m1 + m2 * m2)
+    m1 *= inv
+    m2 *= inv
+    # the faces' centres lie L_a / 2 and L_b / 2 from the node: interpolated to it (exact for a
+    # linear field along a straight side), each weighs with the other's length
+    wn = ((lb * w[0, ka] + la * w[0, kb]) * m1 + (lb * w[1, ka] + la * w[1, kb]) * m2) / (la + lb)
+    dn = wn - (v[0, j, i] * m1 + v[1, j, i] * m2)
+    v[0, j, i] += dn * m1
+    v[1, j, i] += dn * m2
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def grid_geometry(nodes, mass, xi_ln, eta_ln, inv, area, h_cell):
+def move_nodes(nodes, v_mid, dt):
+    """``nodes += dt v_mid``, in place (m; ``v_mid`` from :func:`step_node_velocities`)."""
+    for j in range(nodes.shape[1]):
+        for i in range(nodes.shape[2]):
+            for c in range(2):
+                nodes[c, j, i] += dt * v_mid[c, j, i]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def grid_geometry(nodes, mass, xi_ln, eta_ln, inv, area, h_cell, centroids):
     """The mapped kernels' geometry of the current ``nodes``, in place: face normals and lengths
     (``xi_ln`` (3, ny, nx + 1), ``eta_ln`` (3, ny + 1, nx), as
     :class:`..geometry.mapped_grids.GridGeometry`), cell areas ``area`` (ny, nx) m^2, ``inv``
-    (2, ny, nx) = (1/A, 1/rho) with ``rho = mass / A``, and ``h_cell`` (ny, nx) the length that
-    sets the time step (area over longest face, m).
+    (2, ny, nx) = (1/A, 1/rho) with ``rho = mass / A``, ``h_cell`` (ny, nx) the length that
+    sets the time step (area over longest face, m) and ``centroids`` (2, ny, nx) m.
 
     Returns ``(worst_sine, worst_cell, h_min, h_min_cell, inv_rho_max)``: the smallest sine of
     a cell's corner angle (<= 0: a corner turns clockwise, the cell is folded) and the flat
@@ -135,6 +189,11 @@ def grid_geometry(nodes, mass, xi_ln, eta_ln, inv, area, h_cell):
             x3, y3 = X[j + 1, i], Y[j + 1, i]
             a = 0.5 * ((x0 - x2) * (y1 - y3) - (x1 - x3) * (y0 - y2))
             area[j, i] = a
+            # centroid: the triangles (0, 1, 2) and (0, 2, 3) weighted by their areas
+            t1 = 0.5 * ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0))
+            t2 = a - t1
+            centroids[0, j, i] = (t1 * (x0 + x1 + x2) + t2 * (x0 + x2 + x3)) / (3.0 * a)
+            centroids[1, j, i] = (t1 * (y0 + y1 + y2) + t2 * (y0 + y2 + y3)) / (3.0 * a)
             inv[0, j, i] = 1.0 / a
             ir = a / mass[j, i]
             inv[1, j, i] = ir

@@ -35,6 +35,9 @@ def finite_problems(s: Scenario) -> list[str]:
     problems = []
     for name, body in s.bodies.items():
         key = f"bodies.{name}"
+        if body.cells is not None and min(body.cells) < 3:
+            problems.append(f"{key}.cells: {list(body.cells)} with {why}; allowed: at least 3 cells each way (a side "
+                            "node's velocity is extrapolated from the two nodes inward of it)")
         for side, cond in body.sides.items():
             if cond.kind == "periodic":
                 problems.append(f"{key}.sides.{side}.kind: 'periodic' is not available with {why} (the seam's "

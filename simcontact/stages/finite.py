@@ -16,7 +16,8 @@ geometry. See docs/finite-deformation.md.
 
 from __future__ import annotations
 
-from ..kernels.finite import grid_geometry, jaumann_rotation, move_nodes, node_velocities, side_geometry
+from ..kernels.finite import (grid_geometry, jaumann_rotation, move_nodes, node_velocities, side_geometry,
+                              step_node_velocities)
 from ..moving_bodies import MovingGridBody
 from ..scenario.kinematics import is_finite
 from ..watchdog import RunFailure
@@ -71,9 +72,10 @@ class GridMotion(Stage):
     def apply(self, t: float, dt: float) -> None:
         b = self.body
         xi_ln, eta_ln, inv = b.grid
-        node_velocities(b.q, b.mass, xi_ln, eta_ln, b.side_velocities(), self._v_end)
-        move_nodes(b.nodes, b.node_velocity, self._v_end, dt, b.node_step_velocity)
-        quality = grid_geometry(b.nodes, b.mass, xi_ln, eta_ln, inv, b.area, b.h_cell)
+        node_velocities(b.q, b.mass, b.centroids, b.nodes, self._v_end)
+        step_node_velocities(b.node_velocity, self._v_end, xi_ln, eta_ln, b.side_velocities(), b.node_step_velocity)
+        move_nodes(b.nodes, b.node_step_velocity, dt)
+        quality = grid_geometry(b.nodes, b.mass, xi_ln, eta_ln, inv, b.area, b.h_cell, b.centroids)
         side_geometry(b.nodes, xi_ln, eta_ln, *self._side_arrays)
         b.quality = quality
         worst, worst_cell, h_min, h_cell, _ = quality
