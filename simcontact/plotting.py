@@ -162,11 +162,14 @@ def field_figure(runs: list[Path], trees, field: str | None, times: list[float] 
             for c, t in enumerate(times):
                 k = _nearest(ds, t)
                 frame = ds.isel(time=k)
-                if "cell_x" in ds:  # a mapped body: its grid of centroids
+                moving = "cell_x" in ds and "time" in ds.cell_x.dims  # finite mode: the current centroids
+                if moving:
+                    X, Y = frame.cell_x.values, frame.cell_y.values
+                elif "cell_x" in ds:  # a mapped body: its grid of centroids
                     X, Y = ds.cell_x.values, ds.cell_y.values
                 else:
                     X, Y = np.meshgrid(ds.x.values, ds.y.values)
-                if has_u:
+                if has_u and not moving:  # (a moving grid is already the deformed one)
                     X = X + deform * frame.u1.values
                     Y = Y + deform * frame.u2.values
                 v = _field(frame, field)

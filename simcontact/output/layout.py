@@ -14,7 +14,7 @@ import numpy as np
 from ..scenario.models import Scenario
 from ..simulation import Simulation
 from ..stages.targets import BodyTarget, ContactTarget
-from .selection import ProbeCells, field_dtype, probe_cells, written_fields
+from .selection import GRID_COORDINATES, ProbeCells, field_dtype, probe_cells, written_fields
 from .writer import Axis, GroupLayout, Variable
 
 #: The named output writers of a run file: the fields of bodies and contacts, and the history.
@@ -107,6 +107,8 @@ def build_layout(sim: Simulation) -> list[GroupLayout]:
                    ("cell_area", ("y", "x"), g.area, "m^2", "cell area (per unit depth)"),
                    ("node_x", ("node_j", "node_i"), g.X, "m", "grid node x (undeformed)"),
                    ("node_y", ("node_j", "node_i"), g.Y, "m", "grid node y (undeformed)"))
+            if b.moving:  # the current grid is written at every output time (stages/finite.py)
+                aux = ()
             dims: tuple[str, ...] = ("y", "x")
             coordinates = "cell_x cell_y"
         else:
@@ -118,9 +120,9 @@ def build_layout(sim: Simulation) -> list[GroupLayout]:
                                     cell_bounds(b.origin[1], b.dy, b.ny)))
                 dims = ("y", "x")
         fields = {f.name: f for f in sim.plan.fields(BodyTarget(name))}
-        variables = tuple(Variable(n, dims, fields[n].units, fields[n].long_name,
+        variables = tuple(Variable(n, fields[n].dims or dims, fields[n].units, fields[n].long_name,
                                    dtype=field_dtype(sim.scenario, fields[n].dtype), flags=fields[n].flags,
-                                   coordinates=coordinates)
+                                   coordinates=None if n in GRID_COORDINATES else coordinates)
                           for n in written_fields(sim.scenario, name, fields))
         groups.append(GroupLayout(f"bodies/{name}", tuple(axes), variables, aux, writer=FIELDS))
     for cname, c in sim.contacts.items():

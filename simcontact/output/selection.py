@@ -31,11 +31,16 @@ def body_field_names(s: Scenario, body: str) -> tuple[str, ...]:
     return ALWAYS_FIELDS + (PLASTIC_FIELDS if plastic else ())
 
 
+#: a moving grid's coordinates (finite mode): written whatever ``output.fields`` keeps
+GRID_COORDINATES = ("node_x", "node_y", "cell_x", "cell_y", "cell_area")
+
+
 def written_fields(s: Scenario, body: str, names) -> list[str]:
-    """Of ``names`` (the plan's fields of ``body``, in order), those ``output.fields`` keeps."""
+    """Of ``names`` (the plan's fields of ``body``, in order), those ``output.fields`` keeps
+    (and a moving grid's coordinates, :data:`GRID_COORDINATES`)."""
     if s.output.fields is None:
         return list(names)
-    return [n for n in names if n in s.output.fields]
+    return [n for n in names if n in s.output.fields or n in GRID_COORDINATES]
 
 
 def field_dtype(s: Scenario, dtype: str) -> str:

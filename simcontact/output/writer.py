@@ -261,11 +261,13 @@ def _validate(groups: Sequence[GroupLayout]) -> list[_GroupSpec]:
             if dtype.kind not in "fiu":
                 raise ValueError(f"group {path!r}: variable {v.name!r}: unsupported dtype {v.dtype!r}")
             if v.coordinates:
+                # a coordinate may also change in time: a variable of the group (a moving grid's)
+                variable_names = {w.name for w in g.variables}
                 for c in v.coordinates.split():
-                    if c not in coord_names:
+                    if c not in coord_names and c not in variable_names:
                         raise ValueError(
                             f"group {path!r}: variable {v.name!r} names coordinate {c!r}, "
-                            "which is neither an axis nor an aux coordinate of the group"
+                            "which is neither an axis, an aux coordinate nor a variable of the group"
                         )
             if v.flags and dtype.kind not in "iu":
                 raise ValueError(f"group {path!r}: variable {v.name!r}: flags need an integer dtype")

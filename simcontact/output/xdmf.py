@@ -10,7 +10,8 @@ The sidecar ``RUN.xdmf`` sits beside ``RUN.h5`` and holds no data, only referenc
   the file, z two nodes at 0 (VTK reads no cell data on a mesh one node thick; VTK places a
   ``2DCoRectMesh`` in the wrong plane, docs/output.md). So VTK sees nx * ny cells whose bounds
   are the body's. A mapped (curvilinear) body is a ``2DSMesh`` of its grid's nodes (``node_x``,
-  ``node_y`` in its group) with ``X_Y`` geometry, its fields as cell data on it;
+  ``node_y`` in its group; on a moving grid, finite mode, those of each output time) with ``X_Y``
+  geometry, its fields as cell data on it;
 * each float / int field of ``/bodies/<name>`` along ``(time, y, x)`` or ``(time, x)`` is a cell
   attribute whose data is a ``HyperSlab`` selecting one output time of the HDF5 dataset, and
   ``displacement`` the vector ``(u1, u2, 0)`` (a ``JOIN`` of the two slabs);
@@ -88,6 +89,9 @@ class _Body:
     ny: int
     fields: list[tuple[str, tuple[int, ...], np.dtype]]  # name, full shape (time first), dtype
     curvilinear: bool = False  # a mapped body: cell_x, cell_y (ny, nx) are its points
+    #: a moving grid (finite mode): node_x, node_y have a time axis, the mesh of output time k is theirs
+    moving: bool = False
+    node_dtype: np.dtype = np.dtype("f8")
 
 
 @dataclass
@@ -128,9 +132,11 @@ def _groups(f: h5py.File) -> tuple[list[_Body], list[_Contact]]:
         if len(parts) != 2:
             continue
         if parts[0] == "bodies" and "node_x" in g and "node_y" in g:  # a mapped body: its grid's nodes
-            ny, nx = (int(n) - 1 for n in g["node_x"].shape)
+            moving = g["node_x"].ndim == 3  # (time, nodes j, nodes i): the current grid (finite mode)
+            ny, nx = (int(n) - 1 for n in g["node_x"].shape[-2:])
             bodies.append(_Body(parts[1], path, np.zeros(0), None, nx, ny, _series_fields(g, (ny, nx)),
-                                curvilinear=True))
+                                curvilinear=True, moving=moving,
+                                node_dtype=g["node_x"].dtype))
         elif parts[0] == "bodies" and "x" in g:
             x_nodes = _nodes(g, "x")
             y_nodes = _nodes(g, "y") if "y" in g else None
@@ -172,8 +178,13 @@ def _body_grid(parent: ET.Element, h5name: str, body: _Body, k: int) -> list[str
         # a mapped body: a structured grid of its nodes (VTK reads cell data on a 2DSMesh)
         ET.SubElement(grid, "Topology", TopologyType="2DSMesh", Dimensions=f"{body.ny + 1} {body.nx + 1}")
         geom = ET.SubElement(grid, "Geometry", GeometryType="X_Y")
+        nodes = (body.ny + 1, body.nx + 1)
         for axis in ("x", "y"):
-            _data_item(geom, (body.ny + 1, body.nx + 1), np.dtype("f8"), "HDF", f"{h5name}:/{body.group}/node_{axis}")
+            if body.moving:  # the grid of output time k
+                _slab(geom, h5name, body.group, f"node_{axis}", (body.fields[0][1][0], *nodes), body.node_dtype, k,
+                      f"{nodes[0]} {nodes[1]}")
+            else:
+                _data_item(geom, nodes, np.dtype("f8"), "HDF", f"{h5name}:/{body.group}/node_{axis}")
         return _cell_fields(grid, h5name, body, k, f"{body.ny} {body.nx}")
     # two nodes at z = 0 (and at y = 0 for a layer): VTK reads no cell data on a mesh one node
     # thick, and the zero-thickness cells keep the bounds those of the body

@@ -22,7 +22,7 @@ from ..moving_bodies import MovingGridBody
 from ..scenario.kinematics import is_finite
 from ..watchdog import RunFailure
 from .base import Stage
-from .registry import stage_kind
+from .registry import Field, stage_kind
 from .targets import BodyTarget, Target
 
 import numpy as np
@@ -32,7 +32,18 @@ import numpy as np
 COLLAPSE_FRACTION = 0.02
 
 
-@stage_kind("grid_motion", "moving grid (updated Lagrangian)", section="cell", rank=20)
+#: the current grid of a moving body, written at every output time (in place of a fixed grid's
+#: undeformed coordinates of the same names): plots, xarray and the XDMF sidecar show it deformed
+GRID_FIELDS = (
+    Field("node_x", "m", "grid node x (current)", lambda b: b.nodes[0], dims=("node_j", "node_i")),
+    Field("node_y", "m", "grid node y (current)", lambda b: b.nodes[1], dims=("node_j", "node_i")),
+    Field("cell_x", "m", "cell centroid x (current)", lambda b: b.centroids[0]),
+    Field("cell_y", "m", "cell centroid y (current)", lambda b: b.centroids[1]),
+    Field("cell_area", "m^2", "cell area (current, per unit depth)", lambda b: b.area),
+)
+
+
+@stage_kind("grid_motion", "moving grid (updated Lagrangian)", section="cell", rank=20, fields=GRID_FIELDS)
 class GridMotion(Stage):
     """Moves the grid of one body with the material, recomputes its geometry and density,
     watches its quality and gives the next time step (``next_time_step``, s)."""

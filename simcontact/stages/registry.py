@@ -44,6 +44,7 @@ class Field:
     read: Callable[[Any], Any]
     dtype: str = "f8"
     flags: tuple[str, ...] = ()  # a categorical field: the meaning (one word) of 0, 1, ...
+    dims: tuple[str, ...] | None = None  # its own axes (a moving grid's nodes); None: the body's cells
 
 
 @dataclass(frozen=True)
