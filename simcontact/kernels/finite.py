@@ -16,6 +16,9 @@ The node velocity rule::
     side node:   its normal part replaced by the normal velocity of its two side faces
                  (interpolated to the node; w_f the face's velocity over the step from its boundary stage
                  or contact solve; n the node's normal, of the faces' L n summed)
+    corner node: the velocity whose normal parts are the two sides' normal velocities, each
+                 extrapolated along its side from its two end faces (where the sides meet at
+                 less than 30 degrees, as a side node between the two end faces)
 
 The fit is exact for a linear velocity field on any grid (a rigid rotation turns the grid
 rigidly, to the time integration's (omega dt)^2 per radian); on a uniform grid inside it is the
@@ -113,6 +116,59 @@ def step_node_velocities(v_start, v_end, xi_ln, eta_ln, sides, v_mid):
     for i in range(1, nx):  # bottom (j = 0) and top (j = ny): eta faces i - 1, i (grid normal to +j)
         _side_normal(v_mid, 0, i, -1.0, eta_ln, 0, i - 1, 0, i, w_bottom, i - 1, i)
         _side_normal(v_mid, ny, i, 1.0, eta_ln, ny, i - 1, ny, i, w_top, i - 1, i)
+    # corners: the normal velocity of each of the two sides, extrapolated along it from its two end
+    # faces (exact for a linear field; a die contact's uniform normal velocity kept)
+    _corner(v_mid, 0, 0, -1.0, xi_ln, 0, 0, 1, 0, w_left, 0, 1, -1.0, eta_ln, 0, 0, 0, 1, w_bottom, 0, 1)
+    _corner(v_mid, 0, nx, 1.0, xi_ln, 0, nx, 1, nx, w_right, 0, 1, -1.0, eta_ln, 0, nx - 1, 0, nx - 2, w_bottom,
+            nx - 1, nx - 2)
+    _corner(v_mid, ny, 0, -1.0, xi_ln, ny - 1, 0, ny - 2, 0, w_left, ny - 1, ny - 2, 1.0, eta_ln, ny, 0, ny, 1,
+            w_top, 0, 1)
+    _corner(v_mid, ny, nx, 1.0, xi_ln, ny - 1, nx, ny - 2, nx, w_right, ny - 1, ny - 2, 1.0, eta_ln, ny, nx - 1,
+            ny, nx - 2, w_top, nx - 1, nx - 2)
+
+
+@njit(cache=True, inline="always")
+def _end_normal(sgn, ln, j0, i0, j1, i1, w, k0, k1):
+    """``(n1, n2, wn, l0, w0n)``: the outward normal of a side's end face 0 (``ln[:, j0, i0]``),
+    the side's normal velocity extrapolated from faces 0 and 1 to the end node (face centres at
+    L0 / 2 and L0 + L1 / 2 from it), face 0's length and its own normal velocity."""
+    l0 = ln[2, j0, i0]
+    l1 = ln[2, j1, i1]
+    n1 = sgn * ln[0, j0, i0]
+    n2 = sgn * ln[1, j0, i0]
+    w0 = w[0, k0] * n1 + w[1, k0] * n2
+    w1 = w[0, k1] * sgn * ln[0, j1, i1] + w[1, k1] * sgn * ln[1, j1, i1]
+    return n1, n2, w0 + (w0 - w1) * l0 / (l0 + l1), l0, w0
+
+
+#: a corner whose sides' normals are at least this far from parallel (|n_a x n_b|, 30 degrees) is
+#: a corner of the body; below, the sides meet nearly straight (the disk map's 45-degree points)
+CORNER_SINE = 0.5
+
+
+@njit(cache=True, inline="always")
+def _corner(v, j, i, sa, la, ja0, ia0, ja1, ia1, wa, ka0, ka1, sb, lb, jb0, ib0, jb1, ib1, wb, kb0, kb1):
+    """Corner node (j, i) of sides a and b: the velocity whose normal parts are the two sides'
+    normal velocities (:func:`_end_normal`); where the sides meet nearly straight
+    (|n_a x n_b| < :data:`CORNER_SINE`) it is a side node between the two end faces (their
+    normal velocity interpolated to it along their mean normal, the tangential part kept)."""
+    a1, a2, wa_n, l_a, wa0 = _end_normal(sa, la, ja0, ia0, ja1, ia1, wa, ka0, ka1)
+    b1, b2, wb_n, l_b, wb0 = _end_normal(sb, lb, jb0, ib0, jb1, ib1, wb, kb0, kb1)
+    det = a1 * b2 - a2 * b1
+    if abs(det) > CORNER_SINE:
+        v[0, j, i] = (wa_n * b2 - wb_n * a2) / det
+        v[1, j, i] = (a1 * wb_n - b1 * wa_n) / det
+        return
+    m1 = l_a * a1 + l_b * b1
+    m2 = l_a * a2 + l_b * b2
+    inv = 1.0 / np.sqrt(m1 * m1 + m2 * m2)
+    m1 *= inv
+    m2 *= inv
+    # each face's full velocity along the node's normal, interpolated (the other's length weighs)
+    wn = ((l_b * wa[0, ka0] + l_a * wb[0, kb0]) * m1 + (l_b * wa[1, ka0] + l_a * wb[1, kb0]) * m2) / (l_a + l_b)
+    dn = wn - (v[0, j, i] * m1 + v[1, j, i] * m2)
+    v[0, j, i] += dn * m1
+    v[1, j, i] += dn * m2
 
 
 @njit(cache=True, inline="always")

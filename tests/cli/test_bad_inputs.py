@@ -98,7 +98,7 @@ BASE_2D = {
     },
     "solver": {"cfl": 0.9, "order": 2, "limiter": "mc", "contact_tolerance": 1.0e-8, "uzawa_tau": "auto",
                "max_outer_iterations": 200, "max_inner_iterations": 2000, "diagonal_sequence": False,
-               "unsplit": False},
+               "unsplit": False, "kinematics": "small"},
     "output": {"interval": 1.0e-7, "compression": "none", "history_interval": 2.0e-8,
                "fields": ["v1", "s22", "eps_p"], "precision": "float32",
                "probes": {"tip": {"body": "block", "point": [0.005, 0.002], "fields": ["v1", "eps_p"]},
@@ -461,10 +461,25 @@ OUT_OF_RANGE = [
     ("mapped", ("bodies", "disk", "stretch"), [{"side": "top", "ratio": 2.0}, {"side": "bottom", "ratio": 3.0}],
      "bodies.disk", "at most one entry per direction"),
     ("mapped", ("solver", "unsplit"), True, "solver.unsplit", "not available on mapped grids"),
+    ("mapped", ("solver", "kinematics"), "large", "solver.kinematics", "'small'"),
 ]
+
+def _finite(**solver):
+    """An edit: the finite-deformation mode, with more solver keys."""
+    return lambda d: d["solver"].update(kinematics="finite", **solver)
+
 
 # (scene, edit, the key the message must name)
 CROSS_TABLE = [
+    # what the finite-deformation mode refuses (simcontact/scenario/kinematics.py)
+    ("1d", _finite(), "solver.kinematics"),
+    ("2d", _finite(), "contacts.pair"),  # two-body contact
+    ("2d", _finite(), "bodies.plate.sides.left.kind"),  # periodic sides
+    ("2d", _finite(), "bodies.slab.sides.left.kind"),  # a pressure table on a block that runs mapped
+    ("2d", _finite(), "output.probes.tip"),
+    ("mapped", _finite(unsplit=True), "solver"),
+    ("mapped", _finite(reconstruction="mc_thinc_bvd"), "solver"),
+    ("mapped", lambda d: (_finite()(d), d["bodies"]["lens"].update(cells=[2, 6])), "bodies.lens.cells"),
     ("1d", lambda d: d["bodies"]["layer"].update(material="copper"), "bodies.layer.material"),
     ("1d", lambda d: d["contacts"]["impact"].update(body="slab"), "contacts.impact.body"),
     ("1d", lambda d: d["contacts"]["impact"].update(side="top"), "contacts.impact.side"),
