@@ -62,7 +62,8 @@ class MovingGridBody(MappedGridBody):
             side.normals = np.ascontiguousarray(side.normals.copy())
             side.lengths = np.ascontiguousarray(side.lengths.copy())
         self.centroids = np.zeros((2, ny, nx))
-        self.quality = grid_geometry(self.nodes, self.mass, xi_ln, eta_ln, self.inv, self.area, self.h_cell,
+        self.inv_mass = 1.0 / self.mass
+        self.quality = grid_geometry(self.nodes, self.inv_mass, xi_ln, eta_ln, self.inv, self.area, self.h_cell,
                                      self.centroids)
         self.node_velocity = np.zeros((2, ny + 1, nx + 1))
         self.node_step_velocity = np.zeros((2, ny + 1, nx + 1))

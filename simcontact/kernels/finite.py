@@ -202,16 +202,17 @@ def move_nodes(nodes, v_mid, dt):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def grid_geometry(nodes, mass, xi_ln, eta_ln, inv, area, h_cell, centroids):
+def grid_geometry(nodes, inv_mass, xi_ln, eta_ln, inv, area, h_cell, centroids):
     """The mapped kernels' geometry of the current ``nodes``, in place: face normals and lengths
     (``xi_ln`` (3, ny, nx + 1), ``eta_ln`` (3, ny + 1, nx), as
     :class:`..geometry.mapped_grids.GridGeometry`), cell areas ``area`` (ny, nx) m^2, ``inv``
-    (2, ny, nx) = (1/A, 1/rho) with ``rho = mass / A``, ``h_cell`` (ny, nx) the length that
+    (2, ny, nx) = (1/A, 1/rho) with ``rho = mass / A`` (``inv_mass`` (ny, nx) 1/kg per m), ``h_cell`` (ny, nx) the length that
     sets the time step (area over longest face, m) and ``centroids`` (2, ny, nx) m.
 
-    Returns ``(worst_sine, worst_cell, h_min, h_min_cell, inv_rho_max)``: the smallest sine of
-    a cell's corner angle (<= 0: a corner turns clockwise, the cell is folded) and the flat
-    index of its cell, the smallest ``h_cell`` and its cell, the largest ``1/rho``.
+    Returns ``(worst_turn, worst_cell, h_min, h_min_cell, inv_rho_max)``: the smallest corner
+    cross product of a cell over its area (1 for a square, in general ``sin(angle) l_a l_b / A``;
+    <= 0: a corner turns clockwise, the cell is folded) and the flat index of its cell, the
+    smallest ``h_cell`` and its cell, the largest ``1/rho``.
     """
     X = nodes[0]
     Y = nodes[1]
@@ -221,18 +222,20 @@ def grid_geometry(nodes, mass, xi_ln, eta_ln, inv, area, h_cell, centroids):
             dx = X[j + 1, i] - X[j, i]
             dy = Y[j + 1, i] - Y[j, i]
             ln = np.sqrt(dx * dx + dy * dy)
-            xi_ln[0, j, i] = dy / ln
-            xi_ln[1, j, i] = -dx / ln
+            r = 1.0 / ln
+            xi_ln[0, j, i] = dy * r
+            xi_ln[1, j, i] = -dx * r
             xi_ln[2, j, i] = ln
     for j in range(ny + 1):
         for i in range(nx):
             dx = X[j, i + 1] - X[j, i]
             dy = Y[j, i + 1] - Y[j, i]
             ln = np.sqrt(dx * dx + dy * dy)
-            eta_ln[0, j, i] = -dy / ln
-            eta_ln[1, j, i] = dx / ln
+            r = 1.0 / ln
+            eta_ln[0, j, i] = -dy * r
+            eta_ln[1, j, i] = dx * r
             eta_ln[2, j, i] = ln
-    worst = 2.0
+    worst = np.inf
     worst_cell = -1
     h_min = np.inf
     h_cell_min = -1
@@ -248,20 +251,22 @@ def grid_geometry(nodes, mass, xi_ln, eta_ln, inv, area, h_cell, centroids):
             # centroid: the triangles (0, 1, 2) and (0, 2, 3) weighted by their areas
             t1 = 0.5 * ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0))
             t2 = a - t1
-            centroids[0, j, i] = (t1 * (x0 + x1 + x2) + t2 * (x0 + x2 + x3)) / (3.0 * a)
-            centroids[1, j, i] = (t1 * (y0 + y1 + y2) + t2 * (y0 + y2 + y3)) / (3.0 * a)
-            inv[0, j, i] = 1.0 / a
-            ir = a / mass[j, i]
+            inv_a = 1.0 / a
+            third = inv_a * (1.0 / 3.0)
+            centroids[0, j, i] = (t1 * (x0 + x1 + x2) + t2 * (x0 + x2 + x3)) * third
+            centroids[1, j, i] = (t1 * (y0 + y1 + y2) + t2 * (y0 + y2 + y3)) * third
+            inv[0, j, i] = inv_a
+            ir = a * inv_mass[j, i]
             inv[1, j, i] = ir
             if ir > inv_rho_max:
                 inv_rho_max = ir
-            # corner sines: edges e_k from corner k to k + 1 (lengths: the faces')
+            # the corners' cross products (the turn of the boundary at each) over the area
             l01 = eta_ln[2, j, i]
             l12 = xi_ln[2, j, i + 1]
             l23 = eta_ln[2, j + 1, i]
             l30 = xi_ln[2, j, i]
-            s = min(_sine(x3, y3, x0, y0, x1, y1, l30, l01), _sine(x0, y0, x1, y1, x2, y2, l01, l12),
-                    _sine(x1, y1, x2, y2, x3, y3, l12, l23), _sine(x2, y2, x3, y3, x0, y0, l23, l30))
+            s = min(min(_turn(x3, y3, x0, y0, x1, y1), _turn(x0, y0, x1, y1, x2, y2)),
+                    min(_turn(x1, y1, x2, y2, x3, y3), _turn(x2, y2, x3, y3, x0, y0))) * inv_a
             if s < worst:
                 worst = s
                 worst_cell = j * nx + i
@@ -275,9 +280,9 @@ def grid_geometry(nodes, mass, xi_ln, eta_ln, inv, area, h_cell, centroids):
 
 
 @njit(cache=True, inline="always")
-def _sine(xa, ya, xb, yb, xc, yc, lab, lbc):
-    """Sine of the turn at corner b of the path a -> b -> c (> 0 counter-clockwise)."""
-    return ((xb - xa) * (yc - yb) - (yb - ya) * (xc - xb)) / (lab * lbc)
+def _turn(xa, ya, xb, yb, xc, yc):
+    """Cross product of the path a -> b -> c at corner b (> 0 turning counter-clockwise), m^2."""
+    return (xb - xa) * (yc - yb) - (yb - ya) * (xc - xb)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -313,8 +318,9 @@ def side_geometry(nodes, xi_ln, eta_ln, normals, lengths, xs, ys):
 @njit(cache=True, nogil=True, error_model="numpy")
 def jaumann_rotation(q, nodes, v_mid, inv, dt):
     """Turn each cell's stress with its spin over the step, in place: the Jaumann rate
-    ``sigma' = W sigma - sigma W`` integrated exactly, ``sigma <- R sigma R^T``, ``R = exp(W dt)``
-    (a rotation by ``-w dt``, ``w = W_12``: the stress invariants are kept to round-off).
+    ``sigma' = W sigma - sigma W`` integrated as a rotation, ``sigma <- R sigma R^T``, ``R`` the
+    Cayley (Hughes–Winget) rotation of ``W dt`` (``exp(W dt)`` to ``O((w dt)^3)``, exactly
+    orthogonal: the stress invariants are kept to round-off; ``w = W_12``).
 
     ``W = (grad v - grad v^T) / 2`` from the node velocities ``v_mid`` (2, ny + 1, nx + 1) m/s
     (those the nodes moved with over the step) by Green–Gauss on the current cell (``nodes``,
@@ -340,8 +346,12 @@ def jaumann_rotation(q, nodes, v_mid, inv, dt):
             dv1_dy = -0.5 * (u02 * dx13 - u13 * dx02) * inv[0, j, i]
             dv2_dx = 0.5 * (w02 * dy13 - w13 * dy02) * inv[0, j, i]
             a = 0.5 * (dv1_dy - dv2_dx) * dt  # W_12 dt
-            c = np.cos(a)
-            s = np.sin(a)
+            # the Cayley (Hughes–Winget) rotation (I - W dt / 2)^-1 (I + W dt / 2): orthogonal to
+            # round-off (c^2 + s^2 = 1) without trigonometry, its angle a + O(a^3)
+            h = 0.25 * a * a
+            inv_h = 1.0 / (1.0 + h)
+            c = (1.0 - h) * inv_h
+            s = a * inv_h
             s11, s22, s12 = q[S11, j, i], q[S22, j, i], q[S12, j, i]
             # R = [[c, s], [-s, c]]: R sigma R^T
             q[S11, j, i] = c * c * s11 + 2.0 * c * s * s12 + s * s * s22

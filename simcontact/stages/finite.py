@@ -86,7 +86,7 @@ class GridMotion(Stage):
         node_velocities(b.q, b.mass, b.centroids, b.nodes, self._v_end)
         step_node_velocities(b.node_velocity, self._v_end, xi_ln, eta_ln, b.side_velocities(), b.node_step_velocity)
         move_nodes(b.nodes, b.node_step_velocity, dt)
-        quality = grid_geometry(b.nodes, b.mass, xi_ln, eta_ln, inv, b.area, b.h_cell, b.centroids)
+        quality = grid_geometry(b.nodes, b.inv_mass, xi_ln, eta_ln, inv, b.area, b.h_cell, b.centroids)
         side_geometry(b.nodes, xi_ln, eta_ln, *self._side_arrays)
         b.quality = quality
         worst, worst_cell, h_min, h_cell, _ = quality

@@ -43,8 +43,8 @@ def test_prescribed_rigid_rotation_turns_the_stress_and_the_grid(shape, bound):
     the motion's) through the finite mode's grid motion and Jaumann stages, ends with its stress
     R SIGMA0 R^T and its grid the turned one; the invariants are kept to round-off.
 
-    Measured (omega dt = 2e-3, 785 steps, 8 x 8 cells): block 2.2e-6 of |SIGMA0| and 2.2e-6 of a
-    cell, the time integration's (omega dt)^2 per radian (5.6e-7 at omega dt = 1e-3): bound 1e-5.
+    Measured (omega dt = 2e-3, 785 steps, 8 x 8 cells): block 3.0e-6 of |SIGMA0| and 2.2e-6 of a
+    cell, the time integration's (omega dt)^2 per radian (and the Cayley rotation's): bound 1e-5.
     Disk (curved sides: a side node's normal from its two chords) 3.9e-4 and 5.8e-4 of a cell, a
     second-order error of the curved boundary (7.7e-5 and 1.2e-4 at 16 x 16): bound 1e-3. Without the
     Jaumann stage the stress error is |SIGMA0| (it stays SIGMA0)."""
