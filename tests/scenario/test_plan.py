@@ -51,6 +51,27 @@ def _all_plans():
         "kind": "traction_table", "traction": {"times": [0.0, 1e-6], "values": [[0.0, 0.0], [1e6, 0.0]]}}
     yield "layer with a traction table", _plan(tables)
     yield "plastic layer", _plan(layer_data(friction=0.2, material=dict(STEEL, yield_stress=3e8)))
+    yield "finite block", _plan(_finite_block())
+
+
+def _finite_block() -> dict:
+    """A block in the finite-deformation mode (its grid moves)."""
+    return {"end_time": 1e-6, "materials": {"m": STEEL},
+            "bodies": {"b": {"kind": "block", "material": "m", "width": 0.01, "height": 0.01, "cells": [4, 4]}},
+            "solver": {"kinematics": "finite"}}
+
+
+def test_finite_stages_only_in_finite_scenes():
+    """The moving grid and the Jaumann rotation are planned for every body of a finite scene, with
+    the block on the mapped grid's update, and for no body of a small-strain one (every config)."""
+    plan = _plan(_finite_block())
+    stages = plan.stages()
+    assert "grid_motion" in stages and "jaumann_rotation" in stages and "mapped_elastic_update" in stages
+    assert "first_order_march" not in stages and "elastic_update" not in stages
+    assert "kinematics = 'finite'" in plan.to_text()
+    for label, p in _all_plans():
+        if label != "finite block":
+            assert not {"grid_motion", "jaumann_rotation"} & set(p.stages()), label
 
 
 def _entries(plan):
