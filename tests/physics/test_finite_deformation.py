@@ -175,3 +175,24 @@ def test_tangling_grid_ends_the_run_failed_naming_body_and_cell(run_data):
     assert "grid tangled" in res.message and "body b" in res.message and "cell (x=" in res.message
     assert "folded" in res.message or "collapsed" in res.message
     assert tree.attrs["status"] == "failed"
+
+
+def test_output_holds_the_current_grid(run_data):
+    """The run file of a moving body holds its current nodes and centroids at every output time
+    (their own time axis), the first the undeformed grid, the last the moved one; the XDMF sidecar
+    meshes each output time's nodes."""
+    body = {"kind": "block", "width": 0.004, "height": 0.004, "cells": [4, 4], "initial_velocity": [300.0, 0.0]}
+    data = _finite_scene(body)
+    data["end_time"] = 1.0e-6
+    data["output"] = {"every_steps": 4}
+    res, tree = run_data(data)
+    assert res.status == "completed", res.message
+    ds = tree["bodies/b"].ds
+    assert ds.node_x.dims == ("time", "node_j", "node_i") and ds.cell_x.dims == ("time", "y", "x")
+    x0 = np.linspace(0.0, 0.004, 5)
+    assert np.array_equal(ds.node_x.isel(time=0).values, np.broadcast_to(x0, (5, 5)))
+    moved = ds.node_x.isel(time=-1).values - ds.node_x.isel(time=0).values
+    # a uniform translation: every node by 300 m/s times the time reached (round-off: 1e-15 m)
+    assert np.allclose(moved, 300.0 * float(ds.time[-1]), rtol=0, atol=1e-15)
+    xdmf = res.path.with_suffix(".xdmf").read_text()
+    assert xdmf.count('HyperSlab" Dimensions="5 5"') == 2 * ds.sizes["time"]  # node_x, node_y per time
