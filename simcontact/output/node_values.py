@@ -12,7 +12,8 @@ runs globbed by ``simcontact collect`` must not pick it up) holding, per 2D body
   precision (7 digits of a displacement that is itself a cell mean); the run file keeps the
   float64 cell values;
 * for a mapped body, ``node_xyz`` (2, ny + 1, nx + 1, 3), m, float64: its grid's nodes on the
-  two layers.
+  two layers; on a moving grid (finite mode) with a time axis first, the current nodes of each
+  output time, and no ``node_displacement`` (the mesh is already the deformed one).
 
 The run file is never written to. The nodes file costs 16 bytes per node and output time (about
 a quarter of a run file with its default fields, 2 of its 12 bytes per cell and time).
@@ -51,24 +52,35 @@ def cell_to_node(cells: np.ndarray) -> np.ndarray:
     return total / count
 
 
-def write_node_values(target: Path, bodies: dict[str, tuple[np.ndarray | None, h5py.Dataset | None,
-                                                            h5py.Dataset | None]], n: int) -> None:
+def write_node_values(target: Path, bodies: dict[str, tuple[tuple[h5py.Dataset, h5py.Dataset] | None,
+                                                            h5py.Dataset | None, h5py.Dataset | None]],
+                      n: int) -> None:
     """Write ``target`` (atomically: a temporary file renamed over it).
 
-    ``bodies``: name -> (nodes, u1, u2): a mapped body's grid nodes ``(ny + 1, nx + 1, 2)`` in m
-    (None for a rectangle) and the run's cell displacement datasets ``(time, ny, nx)`` in m (None
-    where the run did not store them); ``n`` the complete output times to convert (one at a
-    time, so memory stays one field's)."""
+    ``bodies``: name -> (nodes, u1, u2): a mapped body's grid nodes ``(node_x, node_y)`` in m,
+    ``(ny + 1, nx + 1)`` each or with a time axis first on a moving grid (None for a
+    rectangle), and the run's cell displacement datasets ``(time, ny, nx)`` in m (None where
+    the run did not store them or the grid moves); ``n`` the complete output times to convert
+    (one at a time, so memory stays one field's)."""
     tmp = target.with_name(f".{target.name}.tmp")
     with h5py.File(tmp, "w") as f:
         f.attrs["content"] = "node displacements (and mapped bodies' nodes) of the XDMF sidecar beside it"
         for name, (nodes, u1, u2) in bodies.items():
             g = f.create_group(f"bodies/{name}")
             if nodes is not None:
-                xyz = np.zeros((2, *nodes.shape[:2], 3))
-                xyz[..., :2] = nodes
-                ds = g.create_dataset("node_xyz", data=xyz)
+                node_x, node_y = nodes
+                moving = node_x.ndim == 3
+                shape = node_x.shape[-2:]
+                ds = g.create_dataset("node_xyz", shape=((n,) if moving else ()) + (2, *shape, 3), dtype="f8")
                 ds.attrs["units"] = "m"
+                xyz = np.zeros((2, *shape, 3))
+                for k in range(n if moving else 1):
+                    xyz[..., 0] = node_x[k] if moving else node_x[()]
+                    xyz[..., 1] = node_y[k] if moving else node_y[()]
+                    if moving:
+                        ds[k] = xyz
+                    else:
+                        ds[...] = xyz
             if u1 is None or u2 is None:
                 continue
             ny, nx = u1.shape[1:]

@@ -9,7 +9,8 @@ The sidecar ``RUN.xdmf`` sits beside ``RUN.h5`` and holds no field data, only re
   data on a mesh one node thick; the zero-thickness cells keep the bounds those of the body), so
   VTK sees nx * ny cells whose bounds are the body's: a rectangle (and a 1D layer, y two nodes
   at 0) a ``3DRectMesh`` with ``VXVYVZ`` geometry from the CF ``x_bounds`` / ``y_bounds`` of
-  the file, written inline; a mapped body a ``3DSMesh`` of its grid's nodes;
+  the file, written inline; a mapped body a ``3DSMesh`` of its grid's nodes (on a moving grid, finite mode, those of
+  each output time);
 * a 2D body's ``displacement`` is a *point* vector ``(u1, u2, 0)`` at the corners, so ParaView's
   Warp By Vector works on it directly; it is in the sidecar's own small data file
   ``RUN.nodes.hdf5`` (:mod:`simcontact.output.node_values`, with a mapped body's nodes), written
@@ -91,6 +92,8 @@ class _Body:
     ny: int
     fields: list[tuple[str, tuple[int, ...], np.dtype]]  # name, full shape (time first), dtype
     curvilinear: bool = False  # a mapped body
+    #: a moving grid (finite mode): node_x, node_y have a time axis, the mesh of output time k is theirs
+    moving: bool = False
 
 
 @dataclass
@@ -131,9 +134,10 @@ def _groups(f: h5py.File) -> tuple[list[_Body], list[_Contact]]:
         if len(parts) != 2:
             continue
         if parts[0] == "bodies" and "node_x" in g and "node_y" in g:  # a mapped body: its grid's nodes
-            ny, nx = (int(n) - 1 for n in g["node_x"].shape)
+            moving = g["node_x"].ndim == 3  # (time, nodes j, nodes i): the current grid (finite mode)
+            ny, nx = (int(n) - 1 for n in g["node_x"].shape[-2:])
             bodies.append(_Body(parts[1], path, np.zeros(0), None, nx, ny, _series_fields(g, (ny, nx)),
-                                curvilinear=True))
+                                curvilinear=True, moving=moving))
         elif parts[0] == "bodies" and "x" in g:
             x_nodes = _nodes(g, "x")
             y_nodes = _nodes(g, "y") if "y" in g else None
@@ -179,8 +183,12 @@ def _body_grid(parent: ET.Element, h5name: str, nodes_name: str, body: _Body, k:
     if body.curvilinear:  # a structured grid of its nodes
         ET.SubElement(grid, "Topology", TopologyType="3DSMesh", Dimensions=corners)
         geom = ET.SubElement(grid, "Geometry", GeometryType="XYZ")
-        _data_item(geom, (2, body.ny + 1, body.nx + 1, 3), np.dtype("f8"), "HDF",
-                   f"{nodes_name}:/bodies/{body.name}/node_xyz")
+        if body.moving:  # the grid of output time k
+            _slab(geom, nodes_name, f"bodies/{body.name}", "node_xyz", (n, 2, body.ny + 1, body.nx + 1, 3),
+                  np.dtype("f8"), k, f"{corners} 3")
+        else:
+            _data_item(geom, (2, body.ny + 1, body.nx + 1, 3), np.dtype("f8"), "HDF",
+                       f"{nodes_name}:/bodies/{body.name}/node_xyz")
     else:  # a rectilinear grid of its corners, written inline
         ET.SubElement(grid, "Topology", TopologyType="3DRectMesh", Dimensions=corners)
         geom = ET.SubElement(grid, "Geometry", GeometryType="VXVYVZ")
@@ -189,7 +197,8 @@ def _body_grid(parent: ET.Element, h5name: str, nodes_name: str, body: _Body, k:
         _inline(geom, np.zeros(2))
     cells = f"1 {body.ny} {body.nx}"  # a layer: "1 1 nx" (with "1 nx" VTK reads one value)
     written = _cell_fields(grid, h5name, body, k, cells, vector=not planar)
-    if planar and {"u1", "u2"} <= {name for name, _, _ in body.fields}:  # Warp By Vector reads it as it is
+    # Warp By Vector reads it as it is; a moving grid is already the deformed one
+    if planar and not body.moving and {"u1", "u2"} <= {name for name, _, _ in body.fields}:
         attr = ET.SubElement(grid, "Attribute", Name="displacement", AttributeType="Vector", Center="Node")
         _slab(attr, nodes_name, f"bodies/{body.name}", "node_displacement", (n, 2, body.ny + 1, body.nx + 1, 2),
               np.dtype(NODE_DTYPE), k, f"{corners} 2")
@@ -236,12 +245,13 @@ def _contact_grid(parent: ET.Element, h5name: str, contact: _Contact, k: int) ->
     return written
 
 
-def _mapped_nodes(f: h5py.File, body: _Body) -> np.ndarray | None:
-    """A mapped body's grid nodes (ny + 1, nx + 1, 2), m; None for a rectangle."""
+def _mapped_nodes(f: h5py.File, body: _Body) -> tuple[h5py.Dataset, h5py.Dataset] | None:
+    """A mapped body's grid nodes node_x, node_y ((ny + 1, nx + 1), or (time, ny + 1, nx + 1)
+    on a moving grid), m; None for a rectangle."""
     if not body.curvilinear:
         return None
     g = f[body.group]
-    return np.stack([g["node_x"][()], g["node_y"][()]], axis=-1).astype("f8")
+    return g["node_x"], g["node_y"]
 
 
 def _displacement(f: h5py.File, body: _Body) -> tuple[h5py.Dataset | None, h5py.Dataset | None]:
@@ -269,7 +279,7 @@ def write_xdmf(run: str | os.PathLike[str], out: str | os.PathLike[str] | None =
         if isinstance(title, bytes):
             title = title.decode()
         target.parent.mkdir(parents=True, exist_ok=True)
-        planar = {b.name: (_mapped_nodes(f, b), *_displacement(f, b))
+        planar = {b.name: (_mapped_nodes(f, b), *(_displacement(f, b) if not b.moving else (None, None)))
                   for b in bodies if b.y_nodes is not None or b.curvilinear}
         if planar:  # the 2D bodies' corner displacements, the mapped ones' nodes
             write_node_values(nodes_file, planar, n)
