@@ -98,7 +98,7 @@ def run_data(tmp_path):
 KIND_OF_FOLDER = {
     "accuracy": "verification", "physics": "verification",
     "hard": "robustness", "faults": "robustness", "cli": "robustness",
-    "bench": "unit", "contact": "unit", "figures": "unit", "geometry": "unit", "kernels": "unit",
+    "bench": "unit", "contact": "unit", "exact": "unit", "figures": "unit", "geometry": "unit", "kernels": "unit",
     "output": "unit", "scenario": "unit", "sweep": "unit", "tools": "unit", "docs": "unit",
 }
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..exact.hertz import contact_modulus, cylinder_static
 from ..exact.layer import layer_rebound
 from ..exact.plane_wave import plane_wave_state
 from ..scenario.models import CircleDie, Layer, Scenario
@@ -95,9 +96,8 @@ def hertz_error(s: Scenario, tree) -> dict[str, float]:
     if force <= 0 or p.sum() <= 0:
         raise NoExactSolution("the contact carries no load at the end of the run")
     nu = m.lam / (2 * (m.lam + m.mu))
-    e_star = 2 * m.mu / (1 - nu)  # E / (1 - nu^2) with E = 2 mu (1 + nu)
-    a = np.sqrt(4 * force * die.radius / (np.pi * e_star))
-    p0 = 2 * force / (np.pi * a)
+    ex = cylinder_static(force, die.radius, contact_modulus(2 * m.mu * (1 + nu), nu))
+    a, p0 = ex.half_width, ex.peak_pressure
     centre = (p * x).sum() / p.sum()
     a_moment = 2 * np.sqrt((p * (x - centre) ** 2).sum() / p.sum())
     return {"error": max(abs(a_moment / a - 1), abs(p.max() / p0 - 1)),
