@@ -7,17 +7,23 @@ Each function takes the scenario and the run's DataTree and returns a relative e
 - ``bars``: two equal bars: velocities exchanged after separation, error relative to ``|va - vb|``;
 - ``plane_wave``: relative L1 error of the velocity field against the translated wave;
 - ``hertz``: contact half-width (second moment of the pressure) and peak pressure against
-  Hertz for the force the contact carries; the larger of the two errors.
+  Hertz for the force the contact carries; the larger of the two errors;
+- ``hertz_impact``: an elastic sphere (a half-disk on the axis of an axisymmetric scene) striking a
+  rigid flat: contact time and peak force against Hertz's impact (:func:`simcontact.exact.hertz.sphere_impact`);
+  the larger of the two errors, with the coefficient of restitution and the share of the impact
+  energy left in vibration (:mod:`simcontact.accuracy.impact_measures`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..exact.hertz import contact_modulus, cylinder_static
+from ..exact.hertz import contact_modulus, cylinder_static, sphere_impact
 from ..exact.layer import layer_rebound
 from ..exact.plane_wave import plane_wave_state
-from ..scenario.models import CircleDie, Layer, Scenario
+from ..scenario.mapped import HalfDisk
+from ..scenario.models import CircleDie, HalfPlaneDie, Layer, Scenario
+from .impact_measures import NoImpact, contact_interval, mass_weights, rebound
 
 
 class NoExactSolution(ValueError):
@@ -104,7 +110,50 @@ def hertz_error(s: Scenario, tree) -> dict[str, float]:
             "error_half_width": abs(a_moment / a - 1), "error_peak_pressure": abs(p.max() / p0 - 1)}
 
 
-EXACT = {"layer": layer_error, "bars": bars_error, "plane_wave": plane_wave_error, "hertz": hertz_error}
+def hertz_impact_error(s: Scenario, tree) -> dict[str, float]:
+    if not getattr(s, "axisymmetric", False) or len(s.bodies) != 1 or len(s.contacts) != 1:
+        raise NoExactSolution("exact_solution = 'hertz_impact' needs an axisymmetric scene (geometry = "
+                              "'axisymmetric') with one body and one die contact")
+    (bname, body), (cname, c) = next(iter(s.bodies.items())), next(iter(s.contacts.items()))
+    shape = getattr(body, "shape", None)
+    if not isinstance(shape, HalfDisk) or abs(shape.center[0]) > 1e-9 * shape.radius or \
+            abs((shape.angle - 90.0) % 360.0) > 1e-9:
+        raise NoExactSolution("exact_solution = 'hertz_impact' needs a sphere: a half-disk shape centred on "
+                              "the axis (center = [0, z]) and turned by angle = 90 (its arc in r > 0)")
+    die = s.dies.get(c.die) if c.die else None
+    if not isinstance(die, HalfPlaneDie) or abs(die.normal[0]) > 1e-12 or c.friction != 0.0:
+        raise NoExactSolution("exact_solution = 'hertz_impact' needs a frictionless contact (friction = 0) "
+                              "with a flat die (kind = 'half_plane', normal along the axis)")
+    n = np.sign(die.normal[1])
+    v0 = -n * body.initial_velocity[1]
+    if v0 <= 0:
+        raise NoExactSolution("the sphere must move towards the die")
+    m = s.materials[body.material]
+    nu = m.lam / (2 * (m.lam + m.mu))
+    ex = sphere_impact(m.density * 4.0 / 3.0 * np.pi * shape.radius ** 3, v0, shape.radius,
+                       contact_modulus(2 * m.mu * (1 + nu), nu))
+    if s.end_time < 1.02 * ex.contact_time:
+        raise NoExactSolution(f"end_time must pass the separation at t_c = {ex.contact_time:.4g} s")
+    h = tree["history"].ds
+    force = n * h[f"{cname}_force_y"].values  # the die pushes the body along its outward normal
+    try:
+        got = contact_interval(h.time.values, force)
+    except NoImpact as err:
+        raise NoExactSolution(str(err)) from None
+    b = tree[f"bodies/{bname}"].ds.isel(time=-1)
+    last = h.isel(time=-1)
+    r = rebound(mass_weights(m.density, b.cell_area.values, b.cell_x.values), b.v1.values, b.v2.values,
+                float(last.kinetic_energy), float(last.strain_energy), whole_revolution=True)
+    impact_energy = 0.5 * ex.mass * v0 ** 2
+    e = n * r.velocity[1] / v0
+    err_t = got.duration / ex.contact_time - 1.0
+    err_f = got.peak_force / ex.peak_force - 1.0
+    return {"error": max(abs(err_t), abs(err_f)), "contact_time_error": err_t, "peak_force_error": err_f,
+            "restitution": e, "vibration_energy_share": r.vibration_energy / impact_energy}
+
+
+EXACT = {"layer": layer_error, "bars": bars_error, "plane_wave": plane_wave_error, "hertz": hertz_error,
+         "hertz_impact": hertz_impact_error}
 
 
 def reference_error(tree, reference) -> dict[str, float]:

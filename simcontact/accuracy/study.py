@@ -10,7 +10,7 @@ from __future__ import annotations
 import csv
 import itertools
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -37,6 +37,9 @@ class StudyRow:
     error: float
     observed_order: float  # from this row and the next coarser one of the same order/tolerance
     path: str
+    # what else the exact solution measures (e.g. the signed errors of each quantity, a
+    # coefficient of restitution): name -> value, in the exact solution's own order
+    metrics: dict[str, float] = field(default_factory=dict)
 
 
 def _variant(path: Path, overrides: list[str], extra: list[str], end_time: float | None = None) -> Scenario:
@@ -95,9 +98,10 @@ def run_study(scenario_path: Path, refine: list[int], orders: list[int], toleran
         reference = finest[5]
     rows: list[StudyRow] = []
     for factor, order, tol, s, res, tree, iterations in results:
-        err = exact(s, tree)["error"] if exact else reference_error(tree, reference)["error"]
-        rows.append(StudyRow(factor, _total_cells(s), order, tol, res.steps, iterations, res.wall_time_s, err,
-                             math.nan, str(res.path)))
+        errs = exact(s, tree) if exact else reference_error(tree, reference)
+        rows.append(StudyRow(factor, _total_cells(s), order, tol, res.steps, iterations, res.wall_time_s,
+                             errs["error"], math.nan, str(res.path),
+                             {k: float(v) for k, v in errs.items() if k != "error"}))
     for order, tol in itertools.product(orders, tolerances):
         line = sorted((r for r in rows if r.order == order and r.tolerance == tol), key=lambda r: r.refine)
         for coarse, fine in zip(line, line[1:]):
@@ -106,12 +110,21 @@ def run_study(scenario_path: Path, refine: list[int], orders: list[int], toleran
     return rows
 
 
+def metric_names(rows: list[StudyRow]) -> list[str]:
+    """The names of the rows' further metrics, in first-seen order."""
+    return list(dict.fromkeys(k for r in rows for k in r.metrics))
+
+
 def write_csv(rows: list[StudyRow], path: Path) -> Path:
+    """One line per row: its fields, then one column per further metric."""
+    extra = metric_names(rows)
+    base = [k for k in asdict(rows[0]) if k != "metrics"]
     with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(asdict(rows[0])))
+        w = csv.DictWriter(fh, fieldnames=base + extra)
         w.writeheader()
         for r in rows:
-            w.writerow(asdict(r))
+            line = {k: v for k, v in asdict(r).items() if k != "metrics"}
+            w.writerow({**line, **{k: r.metrics.get(k, "") for k in extra}})
     return path
 
 

@@ -40,7 +40,7 @@ def accuracy(scenario: Path, set_: SetOption = None,
     from rich.table import Table
 
     from ..accuracy.errors import NoExactSolution
-    from ..accuracy.study import plot_study, run_study, write_csv
+    from ..accuracy.study import metric_names, plot_study, run_study, write_csv
 
     s = load_or_exit(scenario, set_)
     tols = _floats(tol, "--tol") if tol else [s.solver.contact_tolerance]
@@ -54,11 +54,13 @@ def accuracy(scenario: Path, set_: SetOption = None,
         raise typer.Exit(2) from None
     against = f"exact solution '{s.exact_solution}'" if s.exact_solution else "the finest run"
     table = Table(title=f"{s.name}: error against {against}")
-    for col in ("cells", "order", "eps (m/s)", "steps", "Uzawa iterations", "wall (s)", "error", "observed order"):
-        table.add_column(col, justify="right")
+    extra = metric_names(rows)
+    for col in ("cells", "order", "eps (m/s)", "steps", "Uzawa iterations", "wall (s)", "error", "observed order", *extra):
+        table.add_column(col.replace("_", " "), justify="right")
     for r in rows:
         table.add_row(str(r.cells), str(r.order), f"{r.tolerance:g}", str(r.steps), str(r.contact_iterations),
-                      f"{r.wall_time_s:.3f}", f"{r.error:.3e}", "" if r.observed_order != r.observed_order else f"{r.observed_order:.2f}")
+                      f"{r.wall_time_s:.3f}", f"{r.error:.3e}", "" if r.observed_order != r.observed_order else f"{r.observed_order:.2f}",
+                      *(f"{r.metrics[k]:.4g}" if k in r.metrics else "" for k in extra))
     out_console.print(table)
     csv_path = write_csv(rows, out_dir / "accuracy.csv")
     fig = plot_study(rows, out_dir / "accuracy.png", f"{s.name}: error against {against}")

@@ -744,7 +744,7 @@ class Scenario(_Model):
 
     name: PlainName | None = Field(default=None, description="scenario name, the output file runs/<name>.h5 "
                                   f"({NAME_RULE}); default the file name without .toml")
-    exact_solution: Literal["layer", "bars", "plane_wave", "hertz"] | None = Field(
+    exact_solution: Literal["layer", "bars", "plane_wave", "hertz", "hertz_impact"] | None = Field(
         default=None, description="the exact solution this scene has, used by `simcontact accuracy`; "
                                   "unset = errors against the finest run")
     end_time: Float = Field(gt=0, description="simulated time at which the run ends", json_schema_extra=_unit("s"))
