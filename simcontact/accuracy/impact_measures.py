@@ -105,3 +105,29 @@ def rebound(weights: np.ndarray, v1: np.ndarray, v2: np.ndarray, kinetic_energy:
         v = (0.0, v[1])
     rigid = 0.5 * mass * (v[0] ** 2 + v[1] ** 2)
     return Rebound(mass, v, rigid, kinetic_energy + strain_energy - rigid)
+
+
+@dataclass(frozen=True)
+class PressureDisc:
+    radius: float  # m, a = sqrt(5/2 <r^2>): the radius of the Hertz disc with the same second moment
+    peak_pressure: float  # Pa, the largest pressure of the points
+    force: float  # N, 2 pi int p r dr over the points (trapezoid in r)
+
+
+def pressure_disc(r: np.ndarray, pressure: np.ndarray) -> PressureDisc:
+    """The contact disc of an axisymmetric pressure sampled at radii ``r`` (m, increasing from
+    the axis), by moments: Hertz's ``p0 sqrt(1 - r^2/a^2)`` has the load-weighted mean square
+    radius ``<r^2> = 2 a^2 / 5``, so ``a = sqrt(5 <r^2> / 2)``. The moments are integrals in r
+    over the points by the trapezoid rule, with ``p = 0`` at the last point's far neighbour
+    (a second moment smears less than the edge of ``p > 0``, which moves by whole points)."""
+    r = np.asarray(r, float)
+    p = np.clip(np.asarray(pressure, float), 0.0, None)
+    if not np.any(p > 0.0):
+        raise NoImpact("the contact carries no pressure")
+    last = int(np.flatnonzero(p > 0.0)[-1])
+    stop = min(last + 2, r.size)
+    rr = np.concatenate([[0.0], r[:stop]])  # from the axis, where the pressure is that of the first point
+    pp = np.concatenate([[p[0]], p[:stop]])
+    load = np.trapezoid(pp * rr, rr)
+    second = np.trapezoid(pp * rr ** 3, rr)
+    return PressureDisc(float(np.sqrt(2.5 * second / load)), float(p.max()), float(2.0 * np.pi * load))
