@@ -81,14 +81,14 @@ def test_pressure_disc_of_a_sampled_hertz_profile(offset):
     """Hertz's static pressure sampled at 20 points across the contact radius (the first `offset`
     of a spacing off the axis): the second moment gives a within 0.5 % (measured +0.23 % / -0.25 %:
     the trapezoid rule on the square-root edge, falling as n^-1.5), the peak is the first point's
-    (within (offset / 20)^2 / 2 of p0 below it), and the force 2 pi int p r dr within 1 %
+    (p0 sqrt(1 - (offset/20)^2), to round-off), and the force 2 pi int p r dr within 1 %
     (measured +0.22 % / -0.43 %)."""
     st = sphere_static(2.0e4, R, contact_modulus(210.0e9, 0.3))
     h = st.radius / 20
     r = h * (np.arange(60) + offset)
     got = pressure_disc(r, st.pressure(r))
     assert got.radius == pytest.approx(st.radius, rel=5e-3)
-    assert 0.0 <= 1.0 - got.peak_pressure / st.peak_pressure <= 0.5 * (offset / 20) ** 2 + 1e-15
+    assert got.peak_pressure / st.peak_pressure == pytest.approx(math.sqrt(1.0 - (offset / 20) ** 2), rel=1e-12)
     assert got.force == pytest.approx(2.0e4, rel=1e-2)
     with pytest.raises(NoImpact, match="no pressure"):
         pressure_disc(r, np.zeros_like(r))
