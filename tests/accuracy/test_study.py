@@ -2,6 +2,8 @@
 
 import csv
 
+import pytest
+
 from typer.testing import CliRunner
 
 from simcontact.accuracy.solver_study import solver_study
@@ -47,11 +49,13 @@ def test_accuracy_against_finest_run_when_no_exact_solution(tmp_path):
     assert err[4] == 0.0 and err[1] > err[2] > 0
 
 
-def test_accuracy_refuses_a_mismatched_exact_solution(tmp_path):
-    """An exact solution that does not fit the scene (Hertz needs a circle die) is refused, exit 2."""
-    r = runner.invoke(app, ["accuracy", "configs/layer_slip.toml", "--set", "exact_solution='hertz'",
+@pytest.mark.parametrize("exact, why", [("hertz", "circle die"), ("hertz_impact", "axisymmetric scene")])
+def test_accuracy_refuses_a_mismatched_exact_solution(tmp_path, exact, why):
+    """An exact solution that does not fit the scene (Hertz needs a circle die, Hertz impact a
+    sphere in an axisymmetric scene) is refused, exit 2."""
+    r = runner.invoke(app, ["accuracy", "configs/layer_slip.toml", "--set", f"exact_solution='{exact}'",
                             "--set", "bodies.layer.cells=20", "--refine", "1", "--order", "1", "--out-dir", str(tmp_path)])
-    assert r.exit_code == 2 and "circle die" in r.output
+    assert r.exit_code == 2 and why in r.output
 
 
 def test_solver_study_tolerance_buys_residual():
