@@ -52,6 +52,18 @@ class GridBody:
     temperature: np.ndarray | None = None
     #: a body-fitted grid (:class:`simcontact.mapped_bodies.MappedGridBody`) or the rectangle
     mapped = False
+    #: a body of revolution in the (r, z) half-plane (:func:`simcontact.axisymmetric.make_axisymmetric`)
+    axisymmetric = False
+    #: each cell's own measure (n_cells,): a mapped cell's area (m^2 per unit depth) or, in an
+    #: axisymmetric scene, its ring volume (m^3); None: every cell has ``cell_volume``
+    _area_flat = None
+
+    @property
+    def per_face(self) -> bool:
+        """Whether the sides carry a normal and a weight per face and the cells a measure each
+        (a mapped grid, or any body of an axisymmetric scene): such a body takes the per-face
+        boundary and contact stages (:mod:`simcontact.stages.mapped_boundaries`)."""
+        return self.mapped or self.axisymmetric
 
     @classmethod
     def from_model(cls, name: str, model: Layer | Block, material: Material) -> "GridBody":
@@ -116,6 +128,10 @@ class GridBody:
         """``(kinetic J, strain J, largest squared speed m^2/s^2)`` of the state (per unit
         depth/area): :func:`.kernels.diagnostics.watch_sums` with the cell volume."""
         m = self.material
+        if self._area_flat is not None:  # an axisymmetric body: each cell its ring volume
+            from .kernels.mapped_cells import area_watch_sums
+
+            return area_watch_sums(self.flat, m.density, m.lam, m.mu, self._area_flat)
         return watch_sums(self.flat, m.density, m.lam, m.mu, self.cell_volume)
 
     @property

@@ -91,6 +91,11 @@ class Simulation:
         self.plan = plan
         self.bodies = {name: GridBody.from_model(name, b, scenario.materials[b.material])
                        for name, b in scenario.bodies.items()}
+        if scenario.axisymmetric:  # the (r, z) grids measured around the axis (whole-body sums)
+            from .axisymmetric import make_axisymmetric
+
+            for body in self.bodies.values():
+                make_axisymmetric(body)
         self.t = 0.0  # what the stages see: the step lengths summed as the steps go (kept as it was)
         self.step = 0
         self.clock = ElapsedTime()  # the same time without accumulated round-off: what is recorded
@@ -105,6 +110,8 @@ class Simulation:
         self.boundary: dict[str, list[Stage]] = {ax: [st for st in stages if st.phase == ax] for ax in ("x", "y")}
         self.sweeps: list[Stage] = [st for st in stages if st.phase == "sweep"]
         self.post: list[Stage] = [st for st in stages if st.phase == "post"]
+        #: source steps split around the sweeps (Strang): half the step before them, half after
+        self.around: list[Stage] = [st for st in stages if st.phase == "around"]
         self.contacts: dict[str, ContactStage] = {st.target.contact: st for st in stages
                                                   if isinstance(st, ContactStage)}
         #: the dies with mass (their state and step), and every die whose motion the history
@@ -137,6 +144,8 @@ class Simulation:
     def advance(self, dt: float) -> None:
         """One time step of length ``dt`` (s)."""
         t = self.t
+        for stage in self.around:
+            stage.apply(t, 0.5 * dt)
         # every sweep covers [t, t + dt]: its boundary stages see the state at the sweep's start
         for stage_axes, sweep_axis in self.sequences[self.step % len(self.sequences)]:
             for axis in stage_axes:
@@ -144,6 +153,8 @@ class Simulation:
                     stage.apply(t, dt)
             for sweep in self.sweeps:
                 sweep.sweep(sweep_axis, dt)
+        for stage in self.around:
+            stage.apply(t + 0.5 * dt, 0.5 * dt)
         for stage in self.post:
             stage.apply(t, dt)
         self.step += 1
@@ -183,6 +194,11 @@ class Simulation:
         unit depth in 2D)."""
         px = py = 0.0
         for b in self.bodies.values():
+            if b._area_flat is not None:  # each cell its own measure; around the axis v_r sums to 0
+                m = b.material.density * b._area_flat
+                px += 0.0 if b.axisymmetric else float((m * b.flat[V1]).sum())
+                py += float((m * b.flat[V2]).sum())
+                continue
             m = b.material.density * b.cell_volume
             px += m * float(b.q[V1].sum())
             py += m * float(b.q[V2].sum())

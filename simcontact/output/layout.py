@@ -23,10 +23,12 @@ FIELDS, HISTORY = "fields", "history"
 INSTITUTION_ENV = "SIMCONTACT_INSTITUTION"
 
 
-def history_meta(dimension: int) -> tuple[tuple[str, str, str, str], ...]:
+def history_meta(dimension: int, axisymmetric: bool = False) -> tuple[tuple[str, str, str, str], ...]:
     energy = "J/m^2" if dimension == 1 else "J/m"
     force = "N/m^2" if dimension == 1 else "N/m"
     per = "per unit area" if dimension == 1 else "per unit depth"
+    if axisymmetric:  # the (r, z) half-plane's sums taken around the axis (2 pi r)
+        energy, force, per = "J", "N", "of the whole bodies of revolution"
     return (
         ("step", "1", "time steps taken (also on a killed run, whose root attribute steps stays 0)", "i8"),
         ("kinetic_energy", energy, f"kinetic energy of all bodies, {per}", "f8"),
@@ -136,7 +138,7 @@ def build_layout(sim: Simulation) -> list[GroupLayout]:
         groups.append(GroupLayout(f"contacts/{cname}",
                                   (Axis("point", np.arange(n, dtype=np.int32), "1", "contact point index"),),
                                   variables, aux, writer=FIELDS))
-    hist = tuple(Variable(n, (), u, ln, dtype=dt) for n, u, ln, dt in history_meta(sim.scenario.dimension))
+    hist = tuple(Variable(n, (), u, ln, dtype=dt) for n, u, ln, dt in history_meta(sim.scenario.dimension, sim.scenario.axisymmetric))
     force_units = "N/m^2" if sim.scenario.dimension == 1 else "N/m"
     for cname in sim.contacts:
         hist += (Variable(f"{cname}_force_x", (), force_units, f"contacts.{cname}: force on bodies.{sim.scenario.contacts[cname].body}, x"),

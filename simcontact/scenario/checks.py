@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 
 from ..geometry.polygon import polygon_problems
+from .axisymmetric_checks import check_axisymmetric
 from .models import OPPOSITE, SIDES_1D, SIDES_2D, Layer, PlaneDie, PolygonDie, Scenario
 from .shapes import LevelSetDie, ProfileDie
 
@@ -64,6 +65,9 @@ def check_scene(s: Scenario) -> list[str]:
     for name, body in s.bodies.items():
         if body.kind == "mapped":
             problems += _check_mapped(s, name, body)
+    if problems:
+        return problems
+    problems += check_axisymmetric(s)
     if problems:
         return problems
     problems += _check_steps(s)

@@ -748,6 +748,12 @@ class Scenario(_Model):
         default=None, description="the exact solution this scene has, used by `simcontact accuracy`; "
                                   "unset = errors against the finest run")
     end_time: Float = Field(gt=0, description="simulated time at which the run ends", json_schema_extra=_unit("s"))
+    geometry: Literal["plane_strain", "axisymmetric"] = Field(
+        default="plane_strain",
+        description="what a 2D scene's (x, y) plane is: 'plane_strain' (per unit depth), or 'axisymmetric': "
+                    "the (r, z) half-plane of bodies of revolution about the y axis, x = r >= 0, y = z, s33 the "
+                    "hoop stress; energies J and forces N of the whole body (docs/axisymmetric.md). 1D layers: "
+                    "plane_strain only")
     materials: dict[TableName, Material] = Field(min_length=1, description="named materials")
     bodies: dict[TableName, Body] = Field(min_length=1, description="named bodies")
     dies: dict[TableName, Die] = Field(default_factory=dict, description="named rigid dies")
@@ -775,3 +781,8 @@ class Scenario(_Model):
     def dimension(self) -> int:
         """Space dimension of the scene (1 for layers, 2 for blocks)."""
         return 1 if isinstance(next(iter(self.bodies.values())), Layer) else 2
+
+    @property
+    def axisymmetric(self) -> bool:
+        """Whether the scene is the (r, z) half-plane of bodies of revolution."""
+        return self.geometry == "axisymmetric"

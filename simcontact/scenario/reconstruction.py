@@ -36,7 +36,8 @@ def uses_thinc_bvd(s: Scenario, body: str) -> bool:
     if sv.reconstruction == THINC_BVD:
         return True
     b = s.bodies[body]
-    return _auto_applies(s) and getattr(b, "kind", None) != "mapped" and touches_rigid_die(s, body)
+    return (_auto_applies(s) and getattr(b, "kind", None) != "mapped" and not s.axisymmetric
+            and touches_rigid_die(s, body))
 
 
 def auto_reason(s: Scenario, body: str) -> str:
@@ -50,6 +51,8 @@ def auto_reason(s: Scenario, body: str) -> str:
         why = "the body touches no rigid die"
     elif getattr(s.bodies[body], "kind", None) == "mapped":
         why = "THINC-BVD is not built for mapped grids"
+    elif s.axisymmetric:
+        why = "THINC-BVD's sub-cell side faces are not built for axisymmetric scenes"
     elif sv.unsplit:
         why = "THINC-BVD is not built for the unsplit scheme"
     else:

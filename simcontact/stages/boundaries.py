@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..bodies import GridBody
+from ..geometry.axis import axis_sides
 from ..kernels.boundary import (face_state, free_side, periodic_faces, symmetry_side, traction_field_side,
                                traction_side, velocity_side)
 from ..kernels.side_loads import move_points, pressure_tractions
@@ -17,10 +18,12 @@ from .targets import PeriodicTarget, SideTarget, Target, side_axis
 
 
 def open_sides(s: Scenario):
-    """``(body name, side, condition or None)`` of every side no contact names, in body order and
-    the order left, right, bottom, top."""
+    """``(body name, side, condition or None)`` of every side no contact names and not on the
+    axis of an axisymmetric scene (:mod:`.axisymmetric`), in body order and the order left,
+    right, bottom, top."""
     in_contact = {(c.body, c.side) for c in s.contacts.values()}
     in_contact.update((c.other_body, c.other_side) for c in s.contacts.values() if c.is_two_body)
+    in_contact.update(axis_sides(s))
     for name, body in s.bodies.items():
         sides = ("left", "right") if isinstance(body, Layer) else ("left", "right", "bottom", "top")
         for side in sides:
@@ -37,9 +40,10 @@ def _sides_of_kind(s: Scenario, kind: str, detail=None):
 
 
 def variant(cls, body: GridBody):
-    """The class of a boundary stage kind for ``body``: on a mapped body its variant with a
-    normal per face (:mod:`.mapped_boundaries`), else ``cls`` itself."""
-    if not body.mapped:
+    """The class of a boundary stage kind for ``body``: on a mapped body (or any body of an
+    axisymmetric scene) its variant with a normal and a weight per face
+    (:mod:`.mapped_boundaries`), else ``cls`` itself."""
+    if not body.per_face:
         return cls
     from .mapped_boundaries import MAPPED_VARIANTS
 
@@ -89,7 +93,7 @@ class FreeSurface(BoundaryStage):
     def build(cls, sim, entry):
         t = entry.target
         body = sim.bodies[t.body]
-        if body.mapped:  # no sub-cell step on mapped grids (the validation refuses THINC-BVD there)
+        if body.per_face:  # no sub-cell step on mapped grids or in RZ (the validation refuses THINC-BVD there)
             return variant(cls, body)(t, body, t.side)
         return cls(t, body, t.side, subcell_sides(sim.scenario, t.body))
 

@@ -61,9 +61,9 @@ class DieContact(ContactStage):
         dynamics = sim.built("die_dynamics", DieTarget(c.die))
         die = RigidDie(s.dies[c.die], facing_side=c.side, motion=dynamics)
         body = sim.bodies[c.body]
-        stage = (MappedDieContact if body.mapped else DieContact)(entry.target, body, c.side, die,
-                                                                  sim.built("coulomb_friction", entry.target), s.solver,
-                                                                  subcell=subcell_release(s, c.body))
+        cls = AxisymmetricDieContact if body.axisymmetric else MappedDieContact if body.mapped else DieContact
+        stage = cls(entry.target, body, c.side, die, sim.built("coulomb_friction", entry.target), s.solver,
+                    subcell=subcell_release(s, c.body))
         if dynamics is not None:
             dynamics.attach(stage)
         return stage
@@ -179,3 +179,13 @@ class MappedDieContact(DieContact):
         self.max_iterations = max(self.max_iterations, max_it)
         self.unconverged += unconverged
         self.total_iterations += iterations
+
+
+class AxisymmetricDieContact(MappedDieContact):
+    """Die contact on a side of a body of revolution: the per-face kernel with each face's ring
+    area 2 pi r L as its weight, so that the work is J and the force N of the whole body. The
+    radial parts of the force cancel around the ring: ``force`` is (0, F_z)."""
+
+    def apply(self, t: float, dt: float) -> None:
+        super().apply(t, dt)
+        self.force[0] = 0.0

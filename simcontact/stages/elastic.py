@@ -105,7 +105,8 @@ class ElasticUpdate(Stage):
                     split = "unsplit, transverse corrections (solver.unsplit = true)"
                 else:
                     split = "Strang splitting by alternating x, y and y, x"
-                shape = f"2D plane-strain block of {body.cells[0]}x{body.cells[1]} cells, {split}"
+                what = "axisymmetric (r, z)" if s.axisymmetric else "plane-strain"
+                shape = f"2D {what} block of {body.cells[0]}x{body.cells[1]} cells, {split}"
             out.append((BodyTarget(name),
                         f"{shape}; {order} Godunov scheme, exact Riemann solver, CFL {s.solver.cfl}"))
         return out

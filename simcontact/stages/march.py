@@ -31,6 +31,8 @@ class FirstOrderMarch(ElasticUpdate):
     def needs(s):
         if s.dimension != 2 or s.solver.order != 1:
             return []
+        if s.axisymmetric and any(s.materials[b.material].yield_stress is not None for b in s.bodies.values()):
+            return []  # the fused return sums the plastic work with one cell volume, not each ring's
         return [(BodyTarget(name), "2D, solver.order = 1: the x and y sweeps and the stages below in one pass "
                  "over the state, on each row while it is in cache (equal to separate passes to round-off)")
                 for name, b in s.bodies.items() if b.kind != "mapped"]

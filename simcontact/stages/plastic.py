@@ -44,7 +44,8 @@ class PlasticCorrection(Stage):
     @staticmethod
     def build(sim, entry):
         body = sim.bodies[entry.target.body]
-        return (MappedPlasticCorrection if body.mapped else PlasticCorrection)(entry.target, body)
+        # a mapped or axisymmetric body's cells each have their own measure (area, ring volume)
+        return (MappedPlasticCorrection if body.per_face else PlasticCorrection)(entry.target, body)
 
     def __init__(self, target: Target, body: GridBody):
         super().__init__(target)

@@ -25,7 +25,7 @@ if TYPE_CHECKING:
 
 #: the modules that register stage kinds, imported on the first look-up of the registry
 KIND_MODULES = ("elastic", "march", "mapped", "boundaries", "die_contact", "body_contact", "friction", "plastic",
-                "die_dynamics")
+                "die_dynamics", "axisymmetric")
 
 #: where a kind's entries sit in the plan: the bodies (each body's interior update, then its
 #: sides), then the contacts (each contact, then its laws), then the dies with mass, then the

@@ -29,6 +29,7 @@ runner = CliRunner()
 BASE_2D = {
     "name": "base2d",
     "end_time": 2.0e-6,
+    "geometry": "plane_strain",
     "materials": {
         "steel": {"density": 7850.0, "youngs_modulus": 210.0e9, "poissons_ratio": 0.3, "yield_stress": 3.0e8},
         "soft": {"density": 2700.0, "lame_lambda": 5.0e10, "lame_mu": 2.6e10},
@@ -143,7 +144,22 @@ BASE_MAPPED = {
     "solver": {"cfl": 0.9, "order": 2},
 }
 
-BASES = {"2d": BASE_2D, "1d": BASE_1D, "mapped": BASE_MAPPED}
+# an axisymmetric rod on an anvil: its keys are those of the 2d base (which names geometry too), so
+# it gets no generated cases, only the axisymmetric ones below
+BASE_RZ = {
+    "name": "baserz",
+    "end_time": 1.0e-6,
+    "geometry": "axisymmetric",
+    "materials": {"al": {"density": 2700.0, "youngs_modulus": 70.0e9, "poissons_ratio": 0.33, "yield_stress": 1.0e8}},
+    "bodies": {"rod": {"kind": "block", "material": "al", "width": 0.005, "height": 0.02, "cells": [5, 20],
+                       "origin": [0.0, 0.0], "initial_velocity": [0.0, -1.0],
+                       "sides": {"top": {"kind": "traction", "traction": [0.0, -1.0e6]}}}},
+    "dies": {"anvil": {"kind": "half_plane", "point": [0.0, 0.0], "normal": [0.0, 1.0]}},
+    "contacts": {"hit": {"body": "rod", "side": "bottom", "die": "anvil", "friction": 0.1}},
+    "solver": {"order": 2},
+}
+
+BASES = {"2d": BASE_2D, "1d": BASE_1D, "mapped": BASE_MAPPED, "rz": BASE_RZ}
 
 # keys whose value names another table or a side: a wrong type there is covered, but a number
 # in place of a name is not a "wrong type" of its own kind (it is a string that names nothing)
@@ -200,6 +216,8 @@ def _delete(data, path):
 def _generated_cases():
     cases = []
     for scene, base in BASES.items():
+        if scene == "rz":  # the 2d base's keys: its own cases are in OUT_OF_RANGE and CROSS_TABLE
+            continue
         for path, value in _leaves(base):
             key = _dotted(path)
             cases.append(pytest.param(scene, ("set", path, _wrong_type(value)), key, id=f"{scene}-type-{key}"))
@@ -282,6 +300,24 @@ MISSING = [
 
 # (scene, path, value, the key the message must name, a word of what is allowed)
 OUT_OF_RANGE = [
+    # axisymmetric scenes: what the (r, z) half-plane does not allow, and what is not built yet
+    ("1d", ("geometry",), "axisymmetric", "geometry", "allowed: 'plane_strain'"),
+    ("rz", ("geometry",), "cylindrical", "geometry", "axisymmetric"),
+    ("rz", ("bodies", "rod", "origin"), [-0.001, 0.0], "bodies.rod", "x >= 0"),
+    ("rz", ("bodies", "rod", "sides", "left"), {"kind": "symmetry"}, "bodies.rod.sides.left", "no condition"),
+    ("rz", ("bodies", "rod", "sides", "right"), {"kind": "pressure", "pressure": {"times": [0.0, 1.0e-6],
+                                                 "values": [0.0, 1.0e6]}}, "bodies.rod.sides.right.kind",
+     "allowed: free, velocity"),
+    ("rz", ("bodies", "rod", "initial_velocity"), [1.0, -1.0], "bodies.rod.initial_velocity", "[0, v_z]"),
+    ("rz", ("bodies", "rod", "initial_wave"), {"kind": "P", "direction": [0.0, 1.0], "amplitude": 0.1,
+                                               "wavelength": 0.01}, "bodies.rod.initial_wave", "no initial_wave"),
+    ("rz", ("materials", "al", "hardening_modulus"), 1.0e9, "materials.al", "ideally plastic"),
+    ("rz", ("solver", "unsplit"), True, "solver.unsplit", "allowed: false"),
+    ("rz", ("solver", "reconstruction"), "mc_thinc_bvd", "solver.reconstruction", "allowed: 'mc'"),
+    ("rz", ("dies", "anvil", "motion"), {"velocity": [1.0, 0.0]}, "dies.anvil.motion", "along the axis only"),
+    ("rz", ("dies", "anvil", "rigid_body"), {"mass": 1.0, "moment_of_inertia": 1.0}, "dies.anvil.rigid_body",
+     "prescribed motion"),
+    ("rz", ("contacts", "hit", "side"), "left", "contacts.hit", "off the axis"),
     # what the mapped scheme does not do yet is refused, naming the key and what is allowed
     ("mapped", ("solver", "reconstruction"), "mc_thinc_bvd", "solver.reconstruction", "allowed: 'mc'"),
     ("mapped", ("output",), {"probes": {"p": {"body": "disk", "point": [0.0, 0.03]}}}, "output.probes.p",
@@ -465,6 +501,11 @@ OUT_OF_RANGE = [
 
 # (scene, edit, the key the message must name)
 CROSS_TABLE = [
+    ("rz", lambda d: (d["bodies"].update(cap={"kind": "block", "material": "al", "width": 0.005, "height": 0.01,
+                                              "cells": [5, 10], "origin": [0.0, 0.02]}),
+                      d["contacts"].update(pair={"body": "rod", "side": "top", "other_body": "cap",
+                                                 "other_side": "bottom"}),
+                      d["bodies"]["rod"]["sides"].pop("top")), "contacts.pair"),
     ("1d", lambda d: d["bodies"]["layer"].update(material="copper"), "bodies.layer.material"),
     ("1d", lambda d: d["contacts"]["impact"].update(body="slab"), "contacts.impact.body"),
     ("1d", lambda d: d["contacts"]["impact"].update(side="top"), "contacts.impact.side"),

@@ -1,0 +1,84 @@
+"""The stages only an axisymmetric scene (``geometry = "axisymmetric"``) builds: the hoop
+source terms of every body, and the axis r = 0 as a side condition.
+
+The flux update stays the plane-strain one (x = r, y = z, S33 = the hoop stress); the terms the
+cylindrical equations add to it are a source step of their own, integrated exactly per cell
+(:mod:`..kernels.axisymmetric`) and split around the flux update: at second order half a step
+before the sweeps and half after (Strang: the splitting keeps second order), at first order one
+step after them (Godunov splitting, first order like the scheme). docs/axisymmetric.md.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import threads
+from ..bodies import GridBody
+from ..geometry.axis import axis_sides
+from ..kernels.axisymmetric import NCOEF, hoop_source_rows, source_coefficients
+from .base import Stage
+from .mapped_boundaries import MappedSymmetry
+from .registry import stage_kind
+from .targets import BodyTarget, SideTarget, Target
+
+
+@stage_kind("axisymmetric_source", "axisymmetric hoop terms", section="body", rank=1)
+class AxisymmetricSource(Stage):
+    """The hoop source terms of one body, exact over each (half) step at the cell centroid
+    radii. ``phase`` "around" (order 2: ``apply`` with half the step before and after the
+    sweeps) or "post" (order 1: the whole step after them). Books no work: the terms move
+    energy between the flux update's plane-strain measure and the ring's."""
+
+    @staticmethod
+    def needs(s):
+        if not s.axisymmetric:
+            return []
+        split = ("Strang: half a step before and half after the sweeps" if s.solver.order == 2
+                 else "one step after the sweeps (first order, as the scheme)")
+        return [(BodyTarget(name), "geometry = 'axisymmetric': the cylindrical terms (s_rr - s_tt)/r, s_rz/r, "
+                 f"lam v_r/r, (lam + 2 mu) v_r/r at the cell centroid radii, exact per cell; {split}")
+                for name in s.bodies]
+
+    @staticmethod
+    def build(sim, entry):
+        return AxisymmetricSource(entry.target, sim.bodies[entry.target.body], sim.scenario.solver.order)
+
+    def __init__(self, target: Target, body: GridBody, order: int):
+        super().__init__(target)
+        self.phase = "around" if order == 2 else "post"
+        self.body = body
+        m = body.material
+        self.rho, self.lam, self.mu = m.density, m.lam, m.mu
+        self._coef = np.zeros((NCOEF, *body.radius.shape))
+        self._h = None  # the step length the coefficients are for
+        ny, nx = body.ny, body.nx
+        self._chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny))
+
+    def apply(self, t: float, dt: float) -> None:
+        if dt != self._h:  # a new step length (the last step before an end, a CFL change)
+            source_coefficients(self.body.radius, dt, self.rho, self.mu, self._coef)
+            self._h = dt
+        threads.run_chunks(hoop_source_rows, [(self.body.q, j0, j1, self._coef, self.lam, self.mu)
+                                              for j0, j1 in self._chunks])
+
+
+@stage_kind("axis", "axis of symmetry", section="body", rank=0)
+class Axis(MappedSymmetry):
+    """The axis r = 0: v_r = 0 and s_rz = 0 on the faces (the symmetry relations, each face with
+    its normal), set on every side lying on x = 0 of an axisymmetric scene."""
+
+    @staticmethod
+    def needs(s):
+        return [(SideTarget(name, side), f"geometry = 'axisymmetric' and bodies.{name} side {side} lies on "
+                 "r = 0: v_r = 0, s_rz = 0") for name, side in sorted(axis_sides(s), key=_side_order(s))]
+
+    @classmethod
+    def build(cls, sim, entry):
+        t = entry.target
+        return cls(t, sim.bodies[t.body], t.side)
+
+
+def _side_order(s):
+    bodies = list(s.bodies)
+    sides = ("left", "right", "bottom", "top")
+    return lambda bs: (bodies.index(bs[0]), sides.index(bs[1]))
