@@ -110,7 +110,8 @@ class Simulation:
         self.boundary: dict[str, list[Stage]] = {ax: [st for st in stages if st.phase == ax] for ax in ("x", "y")}
         self.sweeps: list[Stage] = [st for st in stages if st.phase == "sweep"]
         self.post: list[Stage] = [st for st in stages if st.phase == "post"]
-        #: source steps split around the sweeps (Strang): half the step before them, half after
+        #: source stages split around the sweeps (Strang): ``before(t, dt)`` ahead of this step's
+        #: sweeps, ``after(t, dt)`` behind them (stages.axisymmetric)
         self.around: list[Stage] = [st for st in stages if st.phase == "around"]
         self.contacts: dict[str, ContactStage] = {st.target.contact: st for st in stages
                                                   if isinstance(st, ContactStage)}
@@ -145,7 +146,7 @@ class Simulation:
         """One time step of length ``dt`` (s)."""
         t = self.t
         for stage in self.around:
-            stage.apply(t, 0.5 * dt)
+            stage.before(t, dt)
         # every sweep covers [t, t + dt]: its boundary stages see the state at the sweep's start
         for stage_axes, sweep_axis in self.sequences[self.step % len(self.sequences)]:
             for axis in stage_axes:
@@ -154,7 +155,7 @@ class Simulation:
             for sweep in self.sweeps:
                 sweep.sweep(sweep_axis, dt)
         for stage in self.around:
-            stage.apply(t + 0.5 * dt, 0.5 * dt)
+            stage.after(t, dt)
         for stage in self.post:
             stage.apply(t, dt)
         self.step += 1

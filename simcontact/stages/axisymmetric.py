@@ -3,9 +3,14 @@ source terms of every body, and the axis r = 0 as a side condition.
 
 The flux update stays the plane-strain one (x = r, y = z, S33 = the hoop stress); the terms the
 cylindrical equations add to it are a source step of their own, integrated exactly per cell
-(:mod:`..kernels.axisymmetric`) and split around the flux update: at second order half a step
-before the sweeps and half after (Strang: the splitting keeps second order), at first order one
-step after them (Godunov splitting, first order like the scheme). docs/axisymmetric.md.
+(:mod:`..kernels.axisymmetric`) and split around the flux update. At second order half a step
+before the sweeps and half after, ``S(dt/2) F(dt) S(dt/2)`` (Strang: the splitting keeps the
+scheme's second order); at first order one step after them (Godunov splitting, first order like
+the scheme). One whole source step per pair of steps at each end of the pair,
+``S(dt) X Y | Y X S(dt)``, would cost one pass less but is unstable: next to the axis the source
+turns (v_r, s_rr - s_tt) by omega 2 dt = 2.8 rad between two pairs, and the composition with the
+flux update grows (measured: 1e39 within 400 steps); with halves the turn is at most 1.4 rad
+and the composition is stable. docs/axisymmetric.md.
 """
 
 from __future__ import annotations
@@ -25,9 +30,9 @@ from .targets import BodyTarget, SideTarget, Target
 @stage_kind("axisymmetric_source", "axisymmetric hoop terms", section="body", rank=1)
 class AxisymmetricSource(Stage):
     """The hoop source terms of one body, exact over each (half) step at the cell centroid
-    radii. ``phase`` "around" (order 2: ``apply`` with half the step before and after the
-    sweeps) or "post" (order 1: the whole step after them). Books no work: the terms move
-    energy between the flux update's plane-strain measure and the ring's."""
+    radii. ``phase`` "around" (order 2: half the step ``before`` the sweeps, half ``after``) or
+    "post" (order 1: ``apply`` the whole step after them). Books no work: the terms move energy
+    between the flux update's plane-strain measure and the ring's."""
 
     @staticmethod
     def needs(s):
@@ -53,6 +58,14 @@ class AxisymmetricSource(Stage):
         self._h = None  # the step length the coefficients are for
         ny, nx = body.ny, body.nx
         self._chunks = threads.bounds(ny, threads.chunk_count(ny * nx, ny))
+
+    def before(self, t: float, dt: float) -> None:
+        """Order 2: the first half of the step, ahead of the sweeps."""
+        self.apply(t, 0.5 * dt)
+
+    def after(self, t: float, dt: float) -> None:
+        """Order 2: the second half, behind the sweeps."""
+        self.apply(t + 0.5 * dt, 0.5 * dt)
 
     def apply(self, t: float, dt: float) -> None:
         if dt != self._h:  # a new step length (the last step before an end, a CFL change)
