@@ -139,8 +139,13 @@ def _nearest(ds, t: float) -> int:
     return int(np.argmin(np.abs(ds.time.values - t)))
 
 
+#: the fields that change sign in the mirror image about x = 0 (an x component of a vector; the
+#: shear stress s_xy, in an axisymmetric run s_rz)
+ODD_IN_X = ("v1", "s12", "u1")
+
+
 def field_figure(runs: list[Path], trees, field: str | None, times: list[float] | None, deform: float = 1.0,
-                 body: str | None = None):
+                 body: str | None = None, mirror: bool = False):
     """The figure of :func:`plot_fields` (a matplotlib Figure, not yet saved)."""
     names0 = _body_names(trees[0], body)
     first_ds = trees[0][f"bodies/{names0[0]}"].ds
@@ -171,7 +176,10 @@ def field_figure(runs: list[Path], trees, field: str | None, times: list[float] 
                     Y = Y + deform * frame.u2.values
                 v = _field(frame, field)
                 panels.setdefault((r, c), []).append((name, X, Y, v, float(ds.time.values[k])))
-                extent = [min(extent[0], X.min()), max(extent[1], X.max()), min(extent[2], Y.min()),
+                if mirror:  # the other half of the meridian plane (x -> -x)
+                    panels[r, c].append((None, -X, Y, -v if field in ODD_IN_X else v, float(ds.time.values[k])))
+                x_lo = -X.max() if mirror else X.min()
+                extent = [min(extent[0], x_lo), max(extent[1], X.max()), min(extent[2], Y.min()),
                           max(extent[3], Y.max())]
     units = _units(first_ds, field)
     factor, shown_units = _scaled(units)
@@ -197,13 +205,18 @@ def field_figure(runs: list[Path], trees, field: str | None, times: list[float] 
             outline = _die_outline(die, t_reached, pose=_die_pose(trees[r], dname, t_reached))
             if outline is not None:
                 ax.plot(outline[0] * 1e3, outline[1] * 1e3, color="0.3", lw=1)
+                if mirror:
+                    ax.plot(-outline[0] * 1e3, outline[1] * 1e3, color="0.3", lw=1)
+        if mirror:
+            ax.axvline(0.0, color="0.5", lw=0.6, ls="--")  # the mirror line (the axis of a body of revolution)
         ax.set_xlim(extent[0] * 1e3 - 1, extent[1] * 1e3 + 1)
         ax.set_ylim(extent[2] * 1e3 - 1.5, extent[3] * 1e3 + 0.5)
         ax.set_aspect("equal")
-        names = ", ".join(b[0] for b in bodies)
+        names = ", ".join(b[0] for b in bodies if b[0] is not None)
         ax.set_title(f"{_run_label(s, runs[r])}: {names}\nt = {t_reached * 1e6:.2f} µs", fontsize=9)
-        ax.set_xlabel("x (mm)", fontsize=8)
-        ax.set_ylabel("y (mm)", fontsize=8)
+        # an axisymmetric run draws its (r, z) half-plane (mirrored: the meridian section)
+        ax.set_xlabel("r (mm)" if s.axisymmetric else "x (mm)", fontsize=8)
+        ax.set_ylabel("z (mm)" if s.axisymmetric else "y (mm)", fontsize=8)
         ax.tick_params(labelsize=7)
     if mesh is not None:  # one colour bar: every panel shares its limits
         label = f"{field} ({shown_units})" if shown_units and shown_units != "1" else field
@@ -216,20 +229,21 @@ def field_figure(runs: list[Path], trees, field: str | None, times: list[float] 
 
 
 def plot_fields(runs: list[Path], field: str | None, times: list[float] | None, out: Path, deform: float = 1.0,
-                body: str | None = None) -> Path:
+                body: str | None = None, mirror: bool = False) -> Path:
     """One row per run, one column per time: ``field`` on every deformed 2D body of the scene (or
     ``body`` alone), displacement x ``deform``, one colour scale for all panels.
 
     A 1D run (a layer) is drawn by :func:`plot_layer_fields` instead. ``field = None`` draws
     ``yielding`` (the cells returned to the yield surface since the previous output) of a 2D run
-    with plasticity, else the von Mises stress.
+    with plasticity, else the von Mises stress. ``mirror``: every body is drawn with its mirror
+    image about x = 0 too (an axisymmetric run's whole meridian section; v1, s12, u1 change sign).
     """
     with _opened(runs) as trees:  # closed again however the plot ends
         names = _body_names(trees[0], body)
         if "y" not in trees[0][f"bodies/{names[0]}"].ds.dims:
             fig = layer_figure(runs, trees, field, times, body)
         else:
-            fig = field_figure(runs, trees, field, times, deform, body)
+            fig = field_figure(runs, trees, field, times, deform, body, mirror)
         fig.savefig(out, dpi=130)
         plt.close(fig)
         return out

@@ -15,6 +15,7 @@ def plot(runs: Annotated[list[Path], typer.Argument(help="one or more run files 
          field: Annotated[Optional[str], typer.Option(help="body variable, or mises / plastic_zone (default: yielding, the cells returned to the yield surface since the previous output, for a 2D run with plasticity, else mises; v1, v2, s11, s12 for a 1D run); with --kind history: comma-separated history variables (default: each die with mass's velocity and contact force, else the contact force)")] = None,
          times: Annotated[Optional[str], typer.Option(help="comma-separated output times in s (nearest output); default 4 spread over the run")] = None,
          deform: Annotated[float, typer.Option(help="displacement magnification")] = 1.0,
+         mirror: Annotated[bool, typer.Option(help="with --kind field: draw each body's mirror image about x = 0 too (an axisymmetric run's whole meridian section)")] = False,
          body: Annotated[Optional[str], typer.Option(help="body to draw (default every body of the scene)")] = None,
          contact: Annotated[Optional[str], typer.Option(help="contact to draw with --kind contact (default the first)")] = None,
          out: Annotated[Optional[Path], typer.Option("--out", help="PNG or PDF file (default beside the first run)")] = None) -> None:
@@ -38,7 +39,7 @@ def plot(runs: Annotated[list[Path], typer.Argument(help="one or more run files 
                 ts = [float(t) for t in times.split(",")] if times else None
             except ValueError:
                 raise ValueError(f"--times {times!r}: allowed comma-separated times in s, e.g. 1e-6,2e-6") from None
-            plotting.plot_fields(runs, field, ts, out, deform=deform, body=body)
+            plotting.plot_fields(runs, field, ts, out, deform=deform, body=body, mirror=mirror)
         elif kind == "contact":
             plotting.plot_contact(runs, out, contact)
         elif kind == "energy":

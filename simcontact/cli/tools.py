@@ -131,3 +131,28 @@ def new(kind: StarterKind,
         _fail(f"{out} already exists; choose another path or pass --overwrite")
     _write_text(out, text)
     console.print(f"[green]wrote[/] {out}: edit it, then `simcontact validate {out}`", highlight=False, soft_wrap=True)
+
+
+@app.command("rod-shape")
+def rod_shape(run: Path,
+              body: Annotated[Optional[str], typer.Option(help="the rod (default: the run's only body)")] = None,
+              ) -> None:
+    """Print the length and the end radii of a rod (a block of an axisymmetric run) at its first
+    and last output times: the Taylor test's final length and foot radius (docs/axisymmetric.md)."""
+    from ..output.reader import open_run
+    from ..tools.rod_shape import rod_shape as shape_of
+
+    try:
+        tree = open_run(_run_file(run))
+        bodies = [n.name for n in tree["bodies"].children.values()]
+        name = body or (bodies[0] if len(bodies) == 1 else None)
+        if name is None or name not in bodies:
+            _fail(f"{run}: --body must name one of the bodies ({', '.join(bodies)})")
+        shapes = shape_of(tree[f"bodies/{name}"].ds)
+    except (OSError, ValueError, KeyError) as err:
+        _fail(f"{run}: {err}")
+    first, last = shapes[0], shapes[-1]
+    out_console.print(f"bodies.{name}: t = {first.time:.4g} s -> {last.time:.4g} s", highlight=False)
+    for what, a, b in (("length", first.length, last.length), ("bottom radius", first.bottom_radius, last.bottom_radius),
+                       ("top radius", first.top_radius, last.top_radius)):
+        out_console.print(f"  {what:<14} {a * 1e3:9.4f} mm -> {b * 1e3:9.4f} mm  ({b / a:.4f})", highlight=False)
