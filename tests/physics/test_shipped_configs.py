@@ -16,9 +16,10 @@ from ..invariants import assert_energy_bound, assert_finite
 
 CONFIGS = sorted(Path("configs").glob("*.toml"))
 # Overrides that keep a scene representative and short: machining at a quarter of its cells
-# (240 x 30, still 7 cells across the tool's contact at 30 us; 2460 steps, ~2 s). Every other
-# shipped scene runs as shipped (each under ~4 s on one core).
-REDUCED = {"machining": ["bodies.specimen.cells=[240, 30]"]}
+# (240 x 30, still 7 cells across the tool's contact at 30 us; 2460 steps, ~2 s); sphere_impact
+# over its first 15 us of 56 (~3 s; the whole impact is tests/physics/test_sphere_impact.py's).
+# Every other shipped scene runs as shipped (each under ~4 s on one core).
+REDUCED = {"machining": ["bodies.specimen.cells=[240, 30]"], "sphere_impact": ["end_time=1.5e-5"]}
 
 
 def test_every_config_is_covered():
