@@ -23,6 +23,7 @@ nav:
   - Die motion and dies with mass: die-motion.md
   - Die shapes and side loads: die-shapes.md
   - Bodies of any shape (mapped grids): mapped-grids.md
+  - Axisymmetric bodies (r, z): axisymmetric.md
   - Scenario reference: reference/scenario.md
   - Materials: materials.md
   - Output format: output.md

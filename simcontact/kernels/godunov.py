@@ -42,6 +42,7 @@ import numpy as np
 from numba import njit
 
 from ..state import S11, S12, S22, S33, V1, V2
+from .axisymmetric import hoop_source_rows
 from .diagnostics import displacement_range
 from .plastic import return_cells
 
@@ -234,8 +235,8 @@ def y_side_faces(w_bottom, t_bottom, w_top, t_top, bottom, top):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _y_march(interleave_x, plastic, displacement, q, j0, j1, mat, dx, dy, dt, ends, scratch, x_sides, cells,
-             plastic_law):
+def _y_march(interleave_x, plastic, displacement, hoop, q, j0, j1, mat, dx, dy, dt, ends, scratch, x_sides, cells,
+             plastic_law, hoop_coef):
     """Advance rows ``j0 .. j1 - 1`` by ``dt`` with the y-direction operator, in place,
     marching up. The flags are constants of each variant (:func:`y_march_kernel`).
 
@@ -256,8 +257,10 @@ def _y_march(interleave_x, plastic, displacement, q, j0, j1, mat, dx, dy, dt, en
     update (no later sweep reads it again): ``plastic``, the radial return of
     :func:`.plastic.return_cells` (``plastic_law = (yield_stress, cell_volume)``, Pa and m^3),
     and ``displacement``, ``u += dt v``; ``cells = (flat, u, eps_p, yielding)``: ``q`` as
-    (NQ, n_cells), ``u`` (2, n_cells) m, ``eps_p`` and ``yielding`` (n_cells,). Returns the
-    plastic work (J), 0 without ``plastic``.
+    (NQ, n_cells), ``u`` (2, n_cells) m, ``eps_p`` and ``yielding`` (n_cells,); ``hoop``, the
+    exact step of an axisymmetric body's hoop source terms after the displacement
+    (:func:`.axisymmetric.hoop_source_rows`, ``hoop_coef`` its coefficient table; an unused
+    dummy without ``hoop``). Returns the plastic work (J), 0 without ``plastic``.
     """
     below, above = ends
     march, x_faces = scratch
@@ -316,6 +319,8 @@ def _y_march(interleave_x, plastic, displacement, q, j0, j1, mat, dx, dy, dt, en
             k = 1 - k
             if displacement:
                 displacement_range(flat, u, dt, j * nx, (j + 1) * nx)
+        if hoop:
+            hoop_source_rows(q, j, j + 1, hoop_coef, mat[1], mu)
         if plastic:
             w, row_yielded = return_cells(flat, j * nx, (j + 1) * nx, mu, yield_stress, eps_p, yielding,
                                           cell_volume, row_yielded)
@@ -323,23 +328,26 @@ def _y_march(interleave_x, plastic, displacement, q, j0, j1, mat, dx, dy, dt, en
     return work
 
 
-def _march_variant(interleave_x, plastic, displacement):
+def _march_variant(interleave_x, plastic, displacement, hoop):
     # a compiled entry point per static choice: numba folds the constant flags and prunes the
     # dead branches (numba's on-disk cache keys a closure by the values it closes over)
     @njit(cache=True, nogil=True, error_model="numpy")
-    def y_march(q, j0, j1, mat, dx, dy, dt, ends, scratch, x_sides, cells, plastic_law):
-        return _y_march(interleave_x, plastic, displacement, q, j0, j1, mat, dx, dy, dt, ends, scratch, x_sides,
-                        cells, plastic_law)
+    def y_march(q, j0, j1, mat, dx, dy, dt, ends, scratch, x_sides, cells, plastic_law, hoop_coef):
+        return _y_march(interleave_x, plastic, displacement, hoop, q, j0, j1, mat, dx, dy, dt, ends, scratch,
+                        x_sides, cells, plastic_law, hoop_coef)
 
     return y_march
 
 
-_MARCH_VARIANTS = {(i, p, d): _march_variant(i, p, d) for i in (False, True) for p in (False, True)
-                   for d in (False, True)}
+_MARCH_VARIANTS = {(i, p, d, h): _march_variant(i, p, d, h) for i in (False, True) for p in (False, True)
+                   for d in (False, True) for h in (False, True)}
+
+#: the ``hoop_coef`` of a march without the hoop terms (never read)
+NO_HOOP = np.zeros((5, 1, 1))
 
 
-def y_march_kernel(interleave_x: bool, plastic: bool, displacement: bool):
+def y_march_kernel(interleave_x: bool, plastic: bool, displacement: bool, hoop: bool = False):
     """The y march compiled for these static choices (see :func:`_y_march`), called as
-    ``kernel(q, j0, j1, mat, dx, dy, dt, ends, scratch, x_sides, cells, plastic_law)``; returns
-    the plastic work (J)."""
-    return _MARCH_VARIANTS[(bool(interleave_x), bool(plastic), bool(displacement))]
+    ``kernel(q, j0, j1, mat, dx, dy, dt, ends, scratch, x_sides, cells, plastic_law, hoop_coef)``
+    (``hoop_coef``: :data:`NO_HOOP` without ``hoop``); returns the plastic work (J)."""
+    return _MARCH_VARIANTS[(bool(interleave_x), bool(plastic), bool(displacement), bool(hoop))]

@@ -67,11 +67,17 @@ class AxisymmetricSource(Stage):
         """Order 2: the second half, behind the sweeps."""
         self.apply(t + 0.5 * dt, 0.5 * dt)
 
+    def coefficients(self, h: float) -> np.ndarray:
+        """The coefficient table of a step of ``h`` s (computed again only for a new length: the
+        last step before an end, a change of the CFL step)."""
+        if h != self._h:
+            source_coefficients(self.body.radius, h, self.rho, self.mu, self._coef)
+            self._h = h
+        return self._coef
+
     def apply(self, t: float, dt: float) -> None:
-        if dt != self._h:  # a new step length (the last step before an end, a CFL change)
-            source_coefficients(self.body.radius, dt, self.rho, self.mu, self._coef)
-            self._h = dt
-        threads.run_chunks(hoop_source_rows, [(self.body.q, j0, j1, self._coef, self.lam, self.mu)
+        coef = self.coefficients(dt)
+        threads.run_chunks(hoop_source_rows, [(self.body.q, j0, j1, coef, self.lam, self.mu)
                                               for j0, j1 in self._chunks])
 
 

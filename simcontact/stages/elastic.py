@@ -7,7 +7,7 @@ import numpy as np
 from ..bodies import GridBody
 from .. import threads
 from ..kernels.diagnostics import displacement_range
-from ..kernels.godunov import x_rows, y_faces, y_march_kernel, y_side_faces
+from ..kernels.godunov import NO_HOOP, x_rows, y_faces, y_march_kernel, y_side_faces
 from ..kernels.bvd import GHOSTS
 from ..kernels.godunov2 import x2_rows, y2_interface, y2_rows, y2_sides
 from ..kernels.godunov2_bvd import TILE, x2_rows_bvd, y2_faces_bvd, y2_rows_bvd
@@ -226,10 +226,13 @@ class ElasticUpdate(Stage):
                                           self.limiter, ends[c], ends[c + 1], self._y_ring[c])
                                          for c, (j0, j1) in enumerate(chunks)])
 
-    def _y_first_order(self, dt: float, fused: bool, yield_stress: float | None, displacement: bool) -> float:
+    def _y_first_order(self, dt: float, fused: bool, yield_stress: float | None, displacement: bool,
+                       hoop_coef: np.ndarray | None = None) -> float:
         """The first-order y sweep; ``fused``: with the x update of each row (the rows the
-        "x ends" sweep left out), the plastic return (``yield_stress`` Pa, None: none) and the
-        displacement (``displacement``) on each row within the march. Returns the plastic work."""
+        "x ends" sweep left out), the plastic return (``yield_stress`` Pa, None: none), the
+        displacement (``displacement``) and an axisymmetric body's hoop terms (``hoop_coef``, the
+        table of :func:`..kernels.axisymmetric.source_coefficients`; None: none) on each row
+        within the march. Returns the plastic work."""
         b = self.body
         rho, lam, mu = self.rho, self.lam, self.mu
         bottom, top = b.sides["bottom"], b.sides["top"]
@@ -244,10 +247,11 @@ class ElasticUpdate(Stage):
         cells = (b.flat, self._u, self._eps_p, self._yielding)
         law = (yield_stress if yield_stress is not None else 0.0, b.cell_volume)
         # the march's variant is chosen here, compiled per static choice (no runtime flags)
-        kernel = y_march_kernel(fused, yield_stress is not None, displacement)
+        kernel = y_march_kernel(fused, yield_stress is not None, displacement, hoop_coef is not None)
+        coef = NO_HOOP if hoop_coef is None else hoop_coef
         works = threads.run_chunks(kernel, [
             (b.q, j0, j1, (rho, lam, mu), b.dx, b.dy, dt, (ends[c], ends[c + 1]), (self._y_march[c], self._x_faces[c]),
-             x_sides, cells, law) for c, (j0, j1) in enumerate(chunks)])
+             x_sides, cells, law, coef) for c, (j0, j1) in enumerate(chunks)])
         return sum(works)
 
 

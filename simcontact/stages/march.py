@@ -19,12 +19,14 @@ from .targets import BodyTarget, Target
 
 
 @stage_kind("first_order_march", "first-order march", section="body", rank=0,
-            absorbs=("elastic_update", "displacement", "plastic_correction"))
+            absorbs=("elastic_update", "displacement", "plastic_correction", "axisymmetric_source"))
 class FirstOrderMarch(ElasticUpdate):
     """The first-order elastic update of one body with its cell stages fused into the y march.
 
     ``yield_stress`` (Pa) or None: the plastic return on each row (and the ``plastic_work`` it
-    books); ``displacement``: ``u += dt v`` on each row.
+    books); ``displacement``: ``u += dt v`` on each row; ``hoop`` (an axisymmetric body's
+    :class:`.axisymmetric.AxisymmetricSource`, or None): its exact step on each row after the
+    displacement, as the stage after the march would (one pass over the state less).
     """
 
     @staticmethod
@@ -42,15 +44,21 @@ class FirstOrderMarch(ElasticUpdate):
         name = entry.target.body
         body = sim.bodies[name]
         plastic = entry.part("plastic_correction") is not None
+        hoop = None
+        if entry.part("axisymmetric_source") is not None:
+            from .axisymmetric import AxisymmetricSource
+
+            hoop = AxisymmetricSource(entry.target, body, 1)
         return FirstOrderMarch(entry.target, body, periodic_axes(sim, name),
                                body.material.yield_stress if plastic else None,
-                               entry.part("displacement") is not None)
+                               entry.part("displacement") is not None, hoop)
 
     def __init__(self, target: Target, body: GridBody, periodic: tuple[str, ...], yield_stress: float | None,
-                 displacement: bool):
+                 displacement: bool, hoop=None):
         super().__init__(target, body, 1, "mc", periodic)
         self.yield_stress = yield_stress
         self.displacement = displacement
+        self.hoop = hoop
         if yield_stress is not None:
             self.work = {"plastic_work": 0.0}
         self.sequences = (((("x",), "x ends"), (("y",), "y after x ends")),)
@@ -65,6 +73,7 @@ class FirstOrderMarch(ElasticUpdate):
                            (left.velocity, left.traction, right.velocity, right.traction), self._x_faces[c, 0])
             return
         assert axis == "y after x ends", axis
-        work = self._y_first_order(dt, True, self.yield_stress, self.displacement)
+        work = self._y_first_order(dt, True, self.yield_stress, self.displacement,
+                                   None if self.hoop is None else self.hoop.coefficients(dt))
         if self.yield_stress is not None:
             self.work["plastic_work"] += work

@@ -22,7 +22,7 @@ def _march(q, u, eps_p, yielding, sides, below, above, j0, j1, interleave, plast
     march = np.full((2, 4, nx), np.nan)
     kernel = godunov.y_march_kernel(interleave, plastic, displacement)
     return kernel(q, j0, j1, (RHO, LAM, MU), DX, DY, DT, (below, above), (march, x_faces), tuple(sides),
-                  (q.reshape(NQ, -1), u, eps_p, yielding), (2.0e8, DX * DY))
+                  (q.reshape(NQ, -1), u, eps_p, yielding), (2.0e8, DX * DY), godunov.NO_HOOP)
 
 
 @pytest.mark.parametrize("nx", [40, godunov.ONE_PASS_MIN_CELLS - 1, godunov.ONE_PASS_MIN_CELLS + 88])

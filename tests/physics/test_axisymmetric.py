@@ -135,3 +135,24 @@ def test_mapped_rod_equals_block_rod(free_rod):
     eb = block[-1][2].kinetic_energy + block[-1][2].strain_energy
     em = mapped[-1][2].kinetic_energy + mapped[-1][2].strain_energy
     assert em == pytest.approx(eb, rel=1e-9)
+
+
+def test_first_order_march_carries_the_hoop_terms():
+    """At first order the march takes the hoop terms on each row (one pass over the state less):
+    the same state, to the bit, as the march followed by the source stage of its own."""
+    data = {"end_time": 1e-5, "geometry": "axisymmetric", "materials": {"al": AL},
+            "bodies": {"rod": {"kind": "block", "material": "al", "width": RADIUS, "height": 0.05, "cells": [10, 100],
+                               "sides": {"bottom": {"kind": "velocity", "velocity": [0.0, V0]}}}},
+            "solver": {"order": 1}}
+    s = validate(data, "rod.toml")
+    fused = build_plan(s)
+    assert fused.entries[0].stage == "first_order_march"
+    assert fused.entries[0].part("axisymmetric_source") is not None
+    states = []
+    for plan in (fused, build_plan(s, fuse=False)):
+        sim = Simulation(s, plan)
+        for _ in range(100):
+            sim.advance(sim.dt_max)
+        states.append(sim.bodies["rod"].q.copy())
+    assert np.abs(states[0][0]).max() > 1e-3 * V0  # the rod has expanded: the terms did work
+    assert np.array_equal(states[0], states[1])
