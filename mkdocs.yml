@@ -31,7 +31,7 @@ nav:
   - Postprocessing: postprocessing.md
   - Numerics and theory: theory.md
   - Verification: verification.md
-  - "Hertz: a sphere striking a flat": hertz-impact.md
+  - Hertz impact (a sphere on a flat): hertz-impact.md
   - Machining study: machining-study.md
   - Accuracy and cost: accuracy.md
   - Benchmarks: benchmarks.md
