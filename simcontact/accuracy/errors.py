@@ -111,7 +111,7 @@ def hertz_error(s: Scenario, tree) -> dict[str, float]:
 
 
 def hertz_impact_error(s: Scenario, tree) -> dict[str, float]:
-    if not getattr(s, "axisymmetric", False) or len(s.bodies) != 1 or len(s.contacts) != 1:
+    if not s.axisymmetric or len(s.bodies) != 1 or len(s.contacts) != 1:
         raise NoExactSolution("exact_solution = 'hertz_impact' needs an axisymmetric scene (geometry = "
                               "'axisymmetric') with one body and one die contact")
     (bname, body), (cname, c) = next(iter(s.bodies.items())), next(iter(s.contacts.items()))
