@@ -84,6 +84,7 @@ class Action:
     def maybe(self, sim: Simulation, final: bool = False) -> None:
         if self.schedule.due(sim.step, sim.t) or (final and self.at_end and self.last_step != sim.step):
             self.last_step = sim.step
+            sim.synchronize()  # what it reads is the state at sim.t (a pending source half applied)
             self.call(sim)
 
 
@@ -184,6 +185,7 @@ class Run:
             for action in self.writers.values():
                 if action.last_step != sim.step:
                     action.last_step = sim.step
+                    sim.synchronize()
                     action.call(sim)
 
 

@@ -143,7 +143,9 @@ class Simulation:
 
     # ------------------------------------------------------------------ stepping
     def advance(self, dt: float) -> None:
-        """One time step of length ``dt`` (s)."""
+        """One time step of length ``dt`` (s). A scene with a source split around the sweeps
+        (axisymmetric, order 2) may leave the state half a source step behind ``t``: read it
+        after :meth:`synchronize`."""
         t = self.t
         for stage in self.around:
             stage.before(t, dt)
@@ -162,6 +164,15 @@ class Simulation:
         self.t = t + dt
         self.clock.add(dt)
 
+    def synchronize(self) -> None:
+        """Bring the state to ``t``: a source stage split around the sweeps may hold the second
+        half of the last step back, to take it with the first half of the next in one pass
+        (:class:`.stages.axisymmetric.AxisymmetricSource`); whatever reads the state between
+        steps (the run's writers and checks, :meth:`history_row`, :meth:`body_fields`,
+        :meth:`momentum`) calls this first. Nothing to do in a scene without such a stage."""
+        for stage in self.around:
+            stage.synchronize()
+
     @property
     def time(self) -> float:
         """The simulated time reached (s) without accumulated round-off (:class:`ElapsedTime`):
@@ -176,6 +187,7 @@ class Simulation:
         return sum(st.work.get(key, 0.0) for st in self.stages)
 
     def history_row(self) -> HistoryRow:
+        self.synchronize()
         ke = se = 0.0
         for b in self.bodies.values():
             k, s_, _ = b.energy_sums()
@@ -193,6 +205,7 @@ class Simulation:
     def momentum(self) -> tuple[float, float]:
         """Total momentum of the bodies and the dies with mass (kg m/s per unit area in 1D, per
         unit depth in 2D)."""
+        self.synchronize()
         px = py = 0.0
         for b in self.bodies.values():
             if b._area_flat is not None:  # each cell its own measure; around the axis v_r sums to 0
@@ -211,6 +224,7 @@ class Simulation:
 
     def body_fields(self, name: str) -> dict[str, np.ndarray]:
         """The output fields of body ``name`` that the plan's stages write (1D: one row)."""
+        self.synchronize()
         b = self.bodies[name]
         fields = {f.name: f.read(b) for f in self.plan.fields(BodyTarget(name))}
         if b.dimension == 1:

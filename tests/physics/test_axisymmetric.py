@@ -46,6 +46,7 @@ def run(s, times):
             if s.axisymmetric:
                 axis = sim.bodies["rod"].sides["left"]
                 on_axis = max(on_axis, float(np.abs(axis.velocity[0]).max()), float(np.abs(axis.traction[1]).max()))
+        sim.synchronize()  # the source's held-back half step: the state at sim.t
         states.append((sim.t, sim.bodies["rod"].q.copy(), sim.history_row(), sim.work("external_work")))
     return sim, states, on_axis
 
@@ -156,3 +157,26 @@ def test_first_order_march_carries_the_hoop_terms():
         states.append(sim.bodies["rod"].q.copy())
     assert np.abs(states[0][0]).max() > 1e-3 * V0  # the rod has expanded: the terms did work
     assert np.array_equal(states[0], states[1])
+
+
+def test_second_order_halves_merged_across_steps():
+    """At second order the second half of a step's hoop terms is taken with the next step's
+    first half (one pass); completed before the state is read, the run equals the one with two
+    passes per step to round-off, and a state read mid-run is at its time."""
+    s = rod()
+    runs = []
+    for merge in (True, False):
+        sim = Simulation(s, build_plan(s))
+        source = next(st for st in sim.stages if st.stage == "axisymmetric_source")
+        source.merge_halves = merge
+        mid = None
+        for k in range(300):
+            sim.advance(sim.dt_max)
+            if k == 150:
+                mid = sim.history_row()  # reads the state: completes the held-back half first
+        sim.synchronize()
+        runs.append((sim.bodies["rod"].q.copy(), mid))
+    (q, mid), (q2, mid2) = runs
+    # round-off of S(a) S(b) against S(a + b) over 300 steps (measured ~1e-15 relative)
+    assert np.abs(q - q2).max() <= 1e-12 * np.abs(q2).max()
+    assert mid.kinetic_energy == pytest.approx(mid2.kinetic_energy, rel=1e-12)
