@@ -3,9 +3,11 @@
 The simulation builds what the plan names: for each plan entry, its kind's builder
 (:mod:`simcontact.stages.registry`). One step from ``t`` to ``t + dt``::
 
+    around stages: before(t, dt)            # a split source's first half (axisymmetric, order 2)
     for (axes, sweep) in this step's sequence:
         boundary stages of those axes       # boundary contract: face state -> w, t
         that sweep of every body            # Godunov, fluxes from the boundary faces
+    around stages: after(t, dt)             # its second half (or held back: synchronize())
     post stages                             # plastic correction, displacement
 
 The sequence is the interior updates' (:func:`.stages.elastic.step_sequences`): 1D: x. 2D first

@@ -15,8 +15,11 @@ class Stage:
 
     ``phase`` tells the loop where the stage runs: ``"x"``/``"y"`` are boundary stages run
     before that direction's sweep, ``"sweep"`` the interior update (``sweep(axis, dt)``),
-    ``"post"`` after both sweeps (``apply(t, dt)``). ``work`` books energy terms (J per unit area
-    in 1D, per unit depth in 2D). The registry decorator sets ``stage`` (the kind's name).
+    ``"post"`` after both sweeps (``apply(t, dt)``), ``"around"`` a source split around the
+    sweeps (``before(t, dt)`` ahead of them, ``after(t, dt)`` behind them, ``synchronize()``
+    before the state is read). ``work`` books energy terms (J per unit area in 1D, per unit
+    depth in 2D, J of the whole body in an axisymmetric scene). The registry decorator sets
+    ``stage`` (the kind's name).
     """
 
     stage = "stage"
@@ -73,7 +76,8 @@ class ContactStage(Stage):
     contact kind (rigid die, two bodies, ...).
 
     ``points`` (:class:`ContactPoints`) is what the output writes; ``force`` the contact force on
-    the (first) body in the last step (N/m^2 in 1D, N/m in 2D); ``external_force`` the part of it
+    the (first) body in the last step (N/m^2 in 1D, N/m in 2D, N in an axisymmetric scene);
+    ``external_force`` the part of it
     that comes from outside the bodies (a die's; zero where the bodies push on each other);
     ``max_iterations`` the largest Uzawa count since the last output window; ``unconverged`` and
     ``total_iterations`` whole-run counts; ``friction`` the friction law the stage was built with
