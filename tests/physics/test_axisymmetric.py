@@ -180,3 +180,34 @@ def test_second_order_halves_merged_across_steps():
     # round-off of S(a) S(b) against S(a + b) over 300 steps (measured ~1e-15 relative)
     assert np.abs(q - q2).max() <= 1e-12 * np.abs(q2).max()
     assert mid.kinetic_energy == pytest.approx(mid2.kinetic_energy, rel=1e-12)
+
+
+def test_whole_body_contact_force_on_an_anvil():
+    """A rod falling on a rigid anvil: the contact force is the whole body's (N). Its peak, at the
+    first instant of contact when the struck end is in uniaxial strain, is rho c1 v0 pi a^2, and
+    its impulse is the change of the rod's momentum (ring masses 2 pi r dA rho)."""
+    data = {"end_time": 3e-5, "geometry": "axisymmetric", "materials": {"al": AL},
+            "bodies": {"rod": {"kind": "block", "material": "al", "width": RADIUS, "height": 0.05, "cells": [10, 100],
+                               "initial_velocity": [0.0, -V0]}},
+            "dies": {"anvil": {"kind": "half_plane", "point": [0.0, 0.0], "normal": [0.0, 1.0]}},
+            "contacts": {"hit": {"body": "rod", "side": "bottom", "die": "anvil"}},
+            "solver": {"order": 2}}
+    s = validate(data, "rod.toml")
+    sim = Simulation(s, build_plan(s))
+    m = s.materials["al"]
+    mass = m.density * math.pi * RADIUS**2 * 0.05
+    p0 = sim.momentum()[1]
+    assert p0 == pytest.approx(-mass * V0, rel=1e-12)  # Pappus: the ring volumes sum to pi a^2 L
+    impulse, peak = 0.0, 0.0
+    while sim.t < s.end_time:
+        dt = sim.dt_max
+        sim.advance(dt)
+        force = sim.contacts["hit"].force
+        assert force[0] == 0.0  # the radial parts cancel around the ring
+        impulse += force[1] * dt
+        peak = max(peak, force[1])
+    # measured 3e-5 off (the front's first cells); 0.2 % bound
+    assert peak == pytest.approx(m.density * m.c1 * V0 * math.pi * RADIUS**2, rel=2e-3)
+    # measured 2.7e-4: the split source and the Cartesian fluxes balance the ring momentum to
+    # truncation error, not to round-off; 1e-3 bound
+    assert sim.momentum()[1] - p0 == pytest.approx(impulse, rel=1e-3)
