@@ -24,6 +24,7 @@ nav:
   - Die shapes and side loads: die-shapes.md
   - Bodies of any shape (mapped grids): mapped-grids.md
   - Finite deformation (moving grid): finite-deformation.md
+  - Axisymmetric bodies (r, z): axisymmetric.md
   - Scenario reference: reference/scenario.md
   - Materials: materials.md
   - Output format: output.md
@@ -31,6 +32,7 @@ nav:
   - Postprocessing: postprocessing.md
   - Numerics and theory: theory.md
   - Verification: verification.md
+  - Hertz impact (a sphere on a flat): hertz-impact.md
   - Machining study: machining-study.md
   - Accuracy and cost: accuracy.md
   - Benchmarks: benchmarks.md

@@ -3,9 +3,11 @@
 The simulation builds what the plan names: for each plan entry, its kind's builder
 (:mod:`simcontact.stages.registry`). One step from ``t`` to ``t + dt``::
 
+    around stages: before(t, dt)            # a split source's first half (axisymmetric, order 2)
     for (axes, sweep) in this step's sequence:
         boundary stages of those axes       # boundary contract: face state -> w, t
         that sweep of every body            # Godunov, fluxes from the boundary faces
+    around stages: after(t, dt)             # its second half (or held back: synchronize())
     post stages                             # plastic correction, displacement
 
 The sequence is the interior updates' (:func:`.stages.elastic.step_sequences`): 1D: x. 2D first
@@ -93,6 +95,11 @@ class Simulation:
         finite = is_finite(scenario)
         self.bodies = {name: GridBody.from_model(name, b, scenario.materials[b.material], moving=finite)
                        for name, b in scenario.bodies.items()}
+        if scenario.axisymmetric:  # the (r, z) grids measured around the axis (whole-body sums)
+            from .axisymmetric import make_axisymmetric
+
+            for body in self.bodies.values():
+                make_axisymmetric(body)
         self.t = 0.0  # what the stages see: the step lengths summed as the steps go (kept as it was)
         self.step = 0
         self.clock = ElapsedTime()  # the same time without accumulated round-off: what is recorded
@@ -107,6 +114,9 @@ class Simulation:
         self.boundary: dict[str, list[Stage]] = {ax: [st for st in stages if st.phase == ax] for ax in ("x", "y")}
         self.sweeps: list[Stage] = [st for st in stages if st.phase == "sweep"]
         self.post: list[Stage] = [st for st in stages if st.phase == "post"]
+        #: source stages split around the sweeps (Strang): ``before(t, dt)`` ahead of this step's
+        #: sweeps, ``after(t, dt)`` behind them (stages.axisymmetric)
+        self.around: list[Stage] = [st for st in stages if st.phase == "around"]
         self.contacts: dict[str, ContactStage] = {st.target.contact: st for st in stages
                                                   if isinstance(st, ContactStage)}
         #: the dies with mass (their state and step), and every die whose motion the history
@@ -141,8 +151,12 @@ class Simulation:
 
     # ------------------------------------------------------------------ stepping
     def advance(self, dt: float) -> None:
-        """One time step of length ``dt`` (s)."""
+        """One time step of length ``dt`` (s). A scene with a source split around the sweeps
+        (axisymmetric, order 2) may leave the state half a source step behind ``t``: read it
+        after :meth:`synchronize`."""
         t = self.t
+        for stage in self.around:
+            stage.before(t, dt)
         # every sweep covers [t, t + dt]: its boundary stages see the state at the sweep's start
         for stage_axes, sweep_axis in self.sequences[self.step % len(self.sequences)]:
             for axis in stage_axes:
@@ -150,6 +164,8 @@ class Simulation:
                     stage.apply(t, dt)
             for sweep in self.sweeps:
                 sweep.sweep(sweep_axis, dt)
+        for stage in self.around:
+            stage.after(t, dt)
         for stage in self.post:
             stage.apply(t, dt)
         if self.moving_grids:  # the next step from the smallest current cell
@@ -157,6 +173,15 @@ class Simulation:
         self.step += 1
         self.t = t + dt
         self.clock.add(dt)
+
+    def synchronize(self) -> None:
+        """Bring the state to ``t``: a source stage split around the sweeps may hold the second
+        half of the last step back, to take it with the first half of the next in one pass
+        (:class:`.stages.axisymmetric.AxisymmetricSource`); whatever reads the state between
+        steps (the run's writers and checks, :meth:`history_row`, :meth:`body_fields`,
+        :meth:`momentum`) calls this first. Nothing to do in a scene without such a stage."""
+        for stage in self.around:
+            stage.synchronize()
 
     @property
     def time(self) -> float:
@@ -172,6 +197,7 @@ class Simulation:
         return sum(st.work.get(key, 0.0) for st in self.stages)
 
     def history_row(self) -> HistoryRow:
+        self.synchronize()
         ke = se = 0.0
         for b in self.bodies.values():
             k, s_, _ = b.energy_sums()
@@ -189,8 +215,14 @@ class Simulation:
     def momentum(self) -> tuple[float, float]:
         """Total momentum of the bodies and the dies with mass (kg m/s per unit area in 1D, per
         unit depth in 2D)."""
+        self.synchronize()
         px = py = 0.0
         for b in self.bodies.values():
+            if b._area_flat is not None:  # each cell its own measure; around the axis v_r sums to 0
+                m = b.material.density * b._area_flat
+                px += 0.0 if b.axisymmetric else float((m * b.flat[V1]).sum())
+                py += float((m * b.flat[V2]).sum())
+                continue
             m = b.material.density * b.cell_volume
             px += m * float(b.q[V1].sum())
             py += m * float(b.q[V2].sum())
@@ -202,6 +234,7 @@ class Simulation:
 
     def body_fields(self, name: str) -> dict[str, np.ndarray]:
         """The output fields of body ``name`` that the plan's stages write (1D: one row)."""
+        self.synchronize()
         b = self.bodies[name]
         fields = {f.name: f.read(b) for f in self.plan.fields(BodyTarget(name))}
         if b.dimension == 1:

@@ -9,6 +9,7 @@ import math
 
 from ..geometry.polygon import polygon_problems
 from .kinematics import finite_problems
+from .axisymmetric_checks import check_axisymmetric
 from .models import OPPOSITE, SIDES_1D, SIDES_2D, Layer, PlaneDie, PolygonDie, Scenario
 from .shapes import LevelSetDie, ProfileDie
 
@@ -71,6 +72,9 @@ def check_scene(s: Scenario) -> list[str]:
         if body.kind == "mapped":
             problems += _check_mapped(s, name, body)
     problems += finite_problems(s)
+    if problems:
+        return problems
+    problems += check_axisymmetric(s)
     if problems:
         return problems
     problems += _check_steps(s)

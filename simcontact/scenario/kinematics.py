@@ -32,6 +32,9 @@ def finite_problems(s: Scenario) -> list[str]:
     why = 'solver.kinematics = "finite"'
     if s.dimension == 1:
         return [f'{why} is built for 2D plane-strain bodies; the scene has 1D layers (allowed: "small")']
+    if s.axisymmetric:
+        return [f'{why} is built for plane strain; geometry = "axisymmetric" with a moving grid is not built yet '
+                '(allowed: kinematics = "small", or geometry = "plane_strain")']
     problems = []
     for name, body in s.bodies.items():
         key = f"bodies.{name}"
@@ -43,9 +46,8 @@ def finite_problems(s: Scenario) -> list[str]:
                 problems.append(f"{key}.sides.{side}.kind: 'periodic' is not available with {why} (the seam's "
                                 "nodes would move with two bodies' worth of cells); allowed: free, velocity, "
                                 "traction, symmetry")
-        if body.kind == "mapped":
-            continue
-        # a block runs as a mapped body: the mapped scheme's limits (checks._check_mapped)
+        # every body runs on a moving mapped grid: what the moving grid does not carry yet (the
+        # hardening returns' plastic work, side tables, probes are built for fixed cells)
         model = s.materials[body.material].flow_model
         if model not in ("elastic", "ideally plastic"):
             problems.append(f"materials.{body.material}: {model} is not available with {why} ({key} runs on a "

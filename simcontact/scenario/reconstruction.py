@@ -36,7 +36,8 @@ def uses_thinc_bvd(s: Scenario, body: str) -> bool:
         return False
     if sv.reconstruction == THINC_BVD:
         return True
-    return _auto_applies(s) and not on_mapped_grid(s, body) and touches_rigid_die(s, body)
+    return (_auto_applies(s) and not on_mapped_grid(s, body) and not s.axisymmetric
+            and touches_rigid_die(s, body))
 
 
 def auto_reason(s: Scenario, body: str) -> str:
@@ -51,6 +52,8 @@ def auto_reason(s: Scenario, body: str) -> str:
     elif on_mapped_grid(s, body):
         why = ("THINC-BVD is not built for moving grids" if s.bodies[body].kind != "mapped"
                else "THINC-BVD is not built for mapped grids")
+    elif s.axisymmetric:
+        why = "THINC-BVD's sub-cell side faces are not built for axisymmetric scenes"
     elif sv.unsplit:
         why = "THINC-BVD is not built for the unsplit scheme"
     else:

@@ -61,7 +61,8 @@ class DieContact(ContactStage):
         dynamics = sim.built("die_dynamics", DieTarget(c.die))
         die = RigidDie(s.dies[c.die], facing_side=c.side, motion=dynamics)
         body = sim.bodies[c.body]
-        kind = MovingDieContact if body.moving else MappedDieContact if body.mapped else DieContact
+        kind = (MovingDieContact if body.moving else AxisymmetricDieContact if body.axisymmetric
+                else MappedDieContact if body.mapped else DieContact)
         stage = kind(entry.target, body, c.side, die, sim.built("coulomb_friction", entry.target), s.solver,
                      subcell=subcell_release(s, c.body))
         if dynamics is not None:
@@ -193,3 +194,13 @@ class MovingDieContact(MappedDieContact):
 
     def apply(self, t: float, dt: float) -> None:
         self._solve(t, dt, self.side.x, self.side.y)
+
+
+class AxisymmetricDieContact(MappedDieContact):
+    """Die contact on a side of a body of revolution: the per-face kernel with each face's ring
+    area 2 pi r L as its weight, so that the work is J and the force N of the whole body. The
+    radial parts of the force cancel around the ring: ``force`` is (0, F_z)."""
+
+    def apply(self, t: float, dt: float) -> None:
+        super().apply(t, dt)
+        self.force[0] = 0.0
