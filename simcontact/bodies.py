@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .kernels.boundary import OUTWARD_NORMALS, SIDE_CODES
-from .kernels.diagnostics import watch_sums
+from .kernels.diagnostics import energy_sum, watch_sums
 from .scenario.models import Block, Layer, Material
 from .state import NQ, V1, V2
 
@@ -117,6 +117,12 @@ class GridBody:
         depth/area): :func:`.kernels.diagnostics.watch_sums` with the cell volume."""
         m = self.material
         return watch_sums(self.flat, m.density, m.lam, m.mu, self.cell_volume)
+
+    def energy(self) -> float:
+        """Kinetic + strain energy of the state (J per unit depth/area) in one vectorised pass
+        (:func:`.kernels.diagnostics.energy_sum`): the watchdog's every-step sum."""
+        m = self.material
+        return energy_sum(self.flat, m.density, m.lam, m.mu, self.cell_volume)
 
     @property
     def flat(self) -> np.ndarray:

@@ -14,7 +14,7 @@ import numpy as np
 from .bodies import BoundarySide, GridBody
 from .geometry.mapped_grids import GridGeometry, mapped_nodes
 from .kernels.boundary import SIDE_CODES
-from .kernels.mapped_cells import area_watch_sums
+from .kernels.mapped_cells import area_energy_sum, area_watch_sums
 from .scenario.models import Material
 from .state import NQ, V1, V2
 
@@ -86,6 +86,10 @@ class MappedGridBody(GridBody):
     def energy_sums(self) -> tuple[float, float, float]:
         m = self.material
         return area_watch_sums(self.flat, m.density, m.lam, m.mu, self._area_flat)
+
+    def energy(self) -> float:
+        m = self.material
+        return area_energy_sum(self.flat, m.density, m.lam, m.mu, self._area_flat)
 
     @property
     def cell_volume(self) -> float:  # pragma: no cover - a mapped body has no single one

@@ -11,7 +11,7 @@ How a run ends (``status`` in the file, :class:`RunResult`, the command's exit c
 
 * ``completed`` (exit 0) — the end time was reached and every check held;
 * ``failed`` (exit 1) — the watchdog found a non-finite, runaway or energy-gaining state
-  (:mod:`.watchdog`), or the output could not be written (a full disk); the message names
+  (:mod:`.watchdog`: the energy balance after every step, the full check every few), or the output could not be written (a full disk); the message names
   where;
 * ``interrupted`` — SIGINT (exit 130), SIGTERM (143) or SIGHUP (129, a closed terminal)
   stopped the loop between two steps; the file keeps every output written, and the state it
@@ -234,6 +234,7 @@ def _run_claimed(scenario, path, plan, progress, stop: StopRequest) -> RunResult
     start = time.perf_counter()
     try:
         watchdog = Watchdog(sim, scenario)
+        run.add_callback("energy balance", watchdog.each_step, IterationInterval(1))
         run.add_callback("watchdog", watchdog, IterationInterval(WATCH_EVERY))
         add_file_writers(run, writer, scenario, watchdog)
         if progress is not None:

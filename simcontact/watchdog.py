@@ -1,8 +1,16 @@
-"""The run's watchdog: a state that explodes never ends as ``completed``.
+"""The run's watchdog: a state that explodes, or gains energy, never ends as ``completed``.
 
-Checked every :data:`WATCH_EVERY` steps and at every output time, in one pass over each body
-(:func:`..kernels.diagnostics.watch_sums`), it ends the run with :class:`RunFailure` naming the
-quantity, step, time, body and cell when
+**Every step** (:meth:`Watchdog.each_step`) the energy balance below is checked: an energy
+spike that the schemes dissipate again within a few steps (a faulty contact once gained 28 % in
+one step, gone before the next look 16 steps later) fails the run at the step it appears,
+naming the body that gained and where its energy density peaks. The energy costs little: a body
+advanced by the first-order march sums it on each row while the row is in cache
+(:class:`.stages.march.FirstOrderMarch`, ``end_energy``), any other body in one vectorised pass
+(:func:`..kernels.diagnostics.energy_sum`); docs/output.md gives the measured cost.
+
+**Every** :data:`WATCH_EVERY` **steps** and at every output time, in one pass over each body
+(:func:`..kernels.diagnostics.watch_sums`), the full check ends the run with
+:class:`RunFailure` naming the quantity, step, time, body and cell when
 
 * a value of the state is NaN or infinite;
 * a speed exceeds the *velocity limit* ``c1_max + 10 V_load``, where ``c1_max`` is the largest
@@ -18,7 +26,9 @@ quantity, step, time, body and cell when
   work of loads, moving dies and the forces applied to dies with mass by more than
   :data:`ENERGY_TOLERANCE` of the larger of the two. The schemes dissipate energy (the test
   scenes keep this balance to 1e-9); an unstable update grows it exponentially, so a 1e-3
-  margin costs a few steps of detection and never flags a sound run.
+  margin costs a few steps of detection and never flags a sound run;
+* the energy a march summed differs from the state's (a stage changed the state after the
+  march: the every-step check would have missed what it did).
 """
 
 from __future__ import annotations
@@ -31,7 +41,9 @@ from .geometry.die_motion import TableMotion
 from .geometry.rigid_die import rotation_centre
 from .kernels.diagnostics import fastest_cell, first_nonfinite
 from .scenario.models import Block, Scenario
-from .state import NAMES, V1, V2
+from .stages.march import FirstOrderMarch
+from .stages.targets import BodyTarget
+from .state import NAMES, S11, S12, S22, S33, V1, V2
 
 #: Steps between two checks (the run also checks at every output time and at its end).
 WATCH_EVERY = 16
@@ -39,6 +51,11 @@ WATCH_EVERY = 16
 ENERGY_TOLERANCE = 1e-3
 #: The velocity limit is the largest P-wave speed plus this multiple of the largest load speed.
 LOAD_SPEED_MULTIPLE = 10.0
+#: Allowed difference between a march's energy and the state's, relative to the energy: the
+#: same cell energies summed in another order differ by round-off (~1e-13 on 10^5 cells).
+MARCH_ENERGY_TOLERANCE = 1e-9
+#: A cell this many cells or fewer from a side is "next to" it in the failure message.
+NEXT_TO_SIDE_CELLS = 2
 
 
 class RunFailure(RuntimeError):
@@ -112,11 +129,43 @@ class Watchdog:
 
     def __init__(self, sim, scenario: Scenario):
         self.sim = sim
+        self.scenario = scenario
         c1_max = max(b.material.c1 for b in sim.bodies.values())
         self.velocity_limit = c1_max + LOAD_SPEED_MULTIPLE * load_speed(scenario)
         self._v2_limit = self.velocity_limit ** 2
         self.initial_energy = self._energy_and_check()
         self._checked_step = sim.step
+        # the every-step energy of each body: its march's sum where the march is the step's last
+        # change of the body's state (no post stage acts on the body), else a pass of its own
+        changed_after = {st.target.body for st in sim.post if isinstance(st.target, BodyTarget)}
+        self._marches = {st.target.body: st for st in sim.sweeps
+                         if isinstance(st, FirstOrderMarch) and st.target.body not in changed_after}
+        self._passes = tuple((name, b) for name, b in sim.bodies.items() if name not in self._marches)
+        self._booking = tuple(st for st in sim.stages if st.work)  # the stages that book energy terms
+        self._body_energy = {name: b.energy() for name, b in sim.bodies.items()}  # after the last step
+
+    def each_step(self, sim=None) -> None:
+        """The energy balance after this step (the cheap check of every step, see the module)."""
+        sim = self.sim
+        energies = {name: st.end_energy for name, st in self._marches.items()}
+        for name, b in self._passes:
+            energies[name] = b.energy()
+        total = sum(energies.values())
+        for d in sim.rigid_dies.values():
+            total += d.kinetic_energy
+        external = dissipated = 0.0
+        for st in self._booking:
+            w = st.work
+            external += w.get("external_work", 0.0)
+            dissipated += w.get("plastic_work", 0.0) + w.get("friction_work", 0.0)
+        budget = self.initial_energy + external
+        scale = max(abs(self.initial_energy), abs(budget))
+        previous, self._body_energy = self._body_energy, energies
+        if not total + dissipated <= budget + ENERGY_TOLERANCE * scale:  # NaN too
+            if not math.isfinite(total):
+                self._checked_step = -1
+                self()  # the full check names the non-finite value or the runaway cell
+            raise RunFailure(self._energy_message(total + dissipated, budget, scale, energies, previous))
 
     def __call__(self, sim=None) -> None:
         sim = self.sim
@@ -128,14 +177,61 @@ class Watchdog:
         total = energy + sim.work("plastic_work") + sim.work("friction_work")
         scale = max(abs(self.initial_energy), abs(budget))
         if total > budget + ENERGY_TOLERANCE * scale:
-            raise RunFailure(
-                f"energy from nowhere at step {sim.step}, t = {sim.t:.6g} s: kinetic + strain energy + "
+            raise RunFailure(self._energy_message(total, budget, scale, None, None))
+        if sim.step > 0:
+            self._check_marches(scale)
+
+    def _check_marches(self, scale: float) -> None:
+        """Each march's energy is the state's (the every-step check relies on it)."""
+        sim = self.sim
+        for name, march in self._marches.items():
+            kinetic, strain, _ = sim.bodies[name].energy_sums()
+            if not abs(march.end_energy - (kinetic + strain)) <= MARCH_ENERGY_TOLERANCE * max(scale, kinetic + strain):
+                raise RunFailure(
+                    f"energy bookkeeping at step {sim.step}, t = {sim.t:.6g} s, body {name}: the state holds "
+                    f"{kinetic + strain:.9g} J, its march summed {march.end_energy:.9g} J: something changed the "
+                    f"state after the march, unseen by the every-step energy check")
+
+    def _energy_message(self, total: float, budget: float, scale: float, energies, previous) -> str:
+        sim = self.sim
+        excess = (total - budget) / scale if scale > 0 else math.inf
+        text = (f"energy from nowhere at step {sim.step}, t = {sim.t:.6g} s: kinetic + strain energy + "
                 f"dissipation = {total:.6g} J exceeds initial energy + external work = {budget:.6g} J "
-                f"by {(total - budget) / scale if scale > 0 else math.inf:.3g} of it (allowed "
-                f"{ENERGY_TOLERANCE:g}): the update is unstable" + (
-                    "; a die with mass gains about a/2 of the energy it exchanges, a = the mass of the cells "
-                    "it touches / its mass (docs/die-motion.md): a die that light needs a finer grid or more mass"
-                    if sim.rigid_dies else ""))
+                f"by {excess:.3g} of it (allowed {ENERGY_TOLERANCE:g})")
+        if energies is not None:  # the every-step check: which body gained in this step
+            name = max(energies, key=lambda n: energies[n] - previous[n])
+            text += (f"; in this step body {name} gained {energies[name] - previous[name]:.6g} J "
+                     f"({(energies[name] - previous[name]) / scale if scale > 0 else math.inf:.3g} of it), "
+                     f"{self._peak(name)}")
+        else:
+            text += f"; {self._peak(max(sim.bodies, key=lambda n: sim.bodies[n].energy()))}"
+        text += ": the update is unstable" if energies is None else ": the update created energy"
+        if sim.rigid_dies:
+            text += ("; a die with mass gains about a/2 of the energy it exchanges, a = the mass of the cells "
+                     "it touches / its mass (docs/die-motion.md): a die that light needs a finer grid or more mass")
+        return text
+
+    def _peak(self, name: str) -> str:
+        """Where body ``name``'s energy density (J/m^3) peaks, and the side (contact) it is next to."""
+        b = self.sim.bodies[name]
+        m = b.material
+        q = b.flat
+        tr = q[S11] + q[S22] + q[S33]
+        density = (0.5 * m.density * (q[V1] ** 2 + q[V2] ** 2)
+                   + (q[S11] ** 2 + q[S22] ** 2 + q[S33] ** 2 + 2.0 * q[S12] ** 2
+                      - m.lam / (3.0 * m.lam + 2.0 * m.mu) * tr ** 2) / (4.0 * m.mu))
+        cell = int(np.argmax(np.where(np.isfinite(density), density, np.inf)))
+        j, i = divmod(cell, b.nx)
+        text = f"its energy density peaks at {_where(b, cell)} ({float(density[cell]):.6g} J/m^3)"
+        distance = {"left": i, "right": b.nx - 1 - i}
+        if b.dimension == 2:
+            distance.update(bottom=j, top=b.ny - 1 - j)
+        side = min(distance, key=distance.get)
+        if distance[side] <= NEXT_TO_SIDE_CELLS:
+            contacts = [c for c, spec in self.scenario.contacts.items()
+                        if (spec.body, spec.side) == (name, side) or (spec.other_body, spec.other_side) == (name, side)]
+            text += f", next to side {side}" + (f" (contacts.{contacts[0]})" if contacts else "")
+        return text
 
     def _energy_and_check(self) -> float:
         """Kinetic + strain energy of all bodies (J); raise on a non-finite or runaway state."""

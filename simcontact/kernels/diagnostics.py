@@ -84,6 +84,39 @@ def watch_sums(q, rho, lam, mu, cell_volume):
     return 0.5 * rho * kinetic * cell_volume, strain / (4.0 * mu) * cell_volume, v2_max
 
 
+@njit(cache=True, nogil=True, fastmath={"reassoc"})
+def energy_range(q, k0, k1, rho, lam, mu, cell_volume):
+    """Kinetic + elastic strain energy (J per unit depth/area) of cells ``k0 .. k1 - 1`` of ``q``
+    (NQ, n_cells): the densities of :func:`watch_sums`, in one reassociating pass (several
+    partial sums, so that the loop vectorises: ~3x faster than :func:`watch_sums`' one running
+    sum, equal to it to round-off). The watchdog's every-step energy: a NaN or an infinity in
+    ``q`` makes it non-finite (``reassoc`` alone keeps IEEE NaN and infinity semantics)."""
+    if k0 < 0:  # tells LLVM that k >= 0: no negative-index wraparound, the loop vectorises
+        return 0.0
+    kinetic = 0.0
+    strain = 0.0
+    c = lam / (3.0 * lam + 2.0 * mu)
+    for m in range(k1 - k0):
+        k = k0 + m
+        v1 = q[V1, k]
+        v2 = q[V2, k]
+        kinetic += v1 * v1 + v2 * v2
+        s11 = q[S11, k]
+        s22 = q[S22, k]
+        s33 = q[S33, k]
+        s12 = q[S12, k]
+        tr = s11 + s22 + s33
+        strain += s11 * s11 + s22 * s22 + s33 * s33 + 2.0 * s12 * s12 - c * tr * tr
+    return (0.5 * rho * kinetic + strain / (4.0 * mu)) * cell_volume
+
+
+@njit(cache=True, nogil=True)
+def energy_sum(q, rho, lam, mu, cell_volume):
+    """Kinetic + elastic strain energy (J per unit depth/area) of all of ``q`` (NQ, n_cells):
+    :func:`energy_range` over every cell."""
+    return energy_range(q, 0, q.shape[1], rho, lam, mu, cell_volume)
+
+
 @njit(cache=True, nogil=True)
 def fastest_cell(q):
     """Index of the cell with the largest speed |v| (m/s) in ``q`` (NQ, n_cells)."""

@@ -31,6 +31,27 @@ def area_watch_sums(q, rho, lam, mu, area):
     return 0.5 * rho * kinetic, strain / (4.0 * mu), v2_max
 
 
+@njit(cache=True, nogil=True, fastmath={"reassoc"})
+def area_energy_sum(q, rho, lam, mu, area):
+    """Kinetic + elastic strain energy (J per unit depth) of ``q`` (NQ, n_cells) with the cell
+    areas ``area`` (n_cells,) m^2: the densities of :func:`area_watch_sums` in one reassociating
+    (vectorising) pass, as :func:`.diagnostics.energy_range`; the watchdog's every-step energy."""
+    kinetic = 0.0
+    strain = 0.0
+    c = lam / (3.0 * lam + 2.0 * mu)
+    for k in range(q.shape[1]):
+        v1 = q[V1, k]
+        v2 = q[V2, k]
+        kinetic += (v1 * v1 + v2 * v2) * area[k]
+        s11 = q[S11, k]
+        s22 = q[S22, k]
+        s33 = q[S33, k]
+        s12 = q[S12, k]
+        tr = s11 + s22 + s33
+        strain += (s11 * s11 + s22 * s22 + s33 * s33 + 2.0 * s12 * s12 - c * tr * tr) * area[k]
+    return 0.5 * rho * kinetic + strain / (4.0 * mu)
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def area_return_range(q, k0, k1, mu, yield_stress, eps_p, yielding, area):
     """Radial return to von Mises of cells ``k0 .. k1 - 1`` (as :func:`.plastic.return_range`),
