@@ -1,12 +1,24 @@
 """The run's watchdog: a state that explodes, or gains energy, never ends as ``completed``.
 
-**Every step** (:meth:`Watchdog.each_step`) the energy balance below is checked: an energy
-spike that the schemes dissipate again within a few steps (a faulty contact once gained 28 % in
-one step, gone before the next look 16 steps later) fails the run at the step it appears,
-naming the body that gained and where its energy density peaks. The energy costs little: a body
-advanced by the first-order march sums it on each row while the row is in cache
-(:class:`.stages.march.FirstOrderMarch`, ``end_energy``), any other body in one vectorised pass
-(:func:`..kernels.diagnostics.energy_sum`); docs/output.md gives the measured cost.
+**Every step** (:meth:`Watchdog.each_step`) the energy balance below is checked, so that an
+energy spike the schemes dissipate again within a few steps (a faulty two-body pairing once
+gained 28 % in one step, gone before the next look 16 steps later) fails the run at the step it
+appears, naming the body that gained and where. What the balance takes as a body's energy:
+
+* a body the first-order march advances (:class:`.stages.march.FirstOrderMarch`, with no stage
+  after it in the step changing the body's state, and in no two-body contact): its energy at the last full check plus the
+  work the tractions did on it through its sides since (:func:`..kernels.diagnostics.boundary_power`
+  over the face velocities and tractions the sweeps used), less the plastic work booked since.
+  That is an upper bound of its energy: a first-order Godunov sweep at CFL <= 1 is the cell
+  average of exact solutions, so no cell gains more than what flows through its faces (Jensen:
+  the energy is convex), and the radial return removes at least the work it books
+  (docs/output.md). It costs a pass over the sides only; a fault that brings energy in through
+  a side (a contact's) shows in the step it does, naming the side and the face;
+* any other body (second order, unsplit, mapped, 1D, plasticity with hardening, two-body
+  contact): its energy, in one vectorised pass (:func:`..kernels.diagnostics.energy_sum`).
+  Those updates are not cell averages of exact solutions (a limiter can raise the energy:
+  docs/accuracy.md), a later stage changes the state, or the faces' work does not cancel
+  between two bodies.
 
 **Every** :data:`WATCH_EVERY` **steps** and at every output time, in one pass over each body
 (:func:`..kernels.diagnostics.watch_sums`), the full check ends the run with
@@ -26,9 +38,8 @@ advanced by the first-order march sums it on each row while the row is in cache
   work of loads, moving dies and the forces applied to dies with mass by more than
   :data:`ENERGY_TOLERANCE` of the larger of the two. The schemes dissipate energy (the test
   scenes keep this balance to 1e-9); an unstable update grows it exponentially, so a 1e-3
-  margin costs a few steps of detection and never flags a sound run;
-* the energy a march summed differs from the state's (a stage changed the state after the
-  march: the every-step check would have missed what it did).
+  margin costs a few steps of detection and never flags a sound run. Each full check starts
+  the marched bodies' bounds again from their energy.
 """
 
 from __future__ import annotations
@@ -39,7 +50,7 @@ import numpy as np
 
 from .geometry.die_motion import TableMotion
 from .geometry.rigid_die import rotation_centre
-from .kernels.diagnostics import fastest_cell, first_nonfinite
+from .kernels.diagnostics import boundary_power, fastest_cell, first_nonfinite
 from .scenario.models import Block, Scenario
 from .stages.march import FirstOrderMarch
 from .stages.targets import BodyTarget
@@ -51,9 +62,6 @@ WATCH_EVERY = 16
 ENERGY_TOLERANCE = 1e-3
 #: The velocity limit is the largest P-wave speed plus this multiple of the largest load speed.
 LOAD_SPEED_MULTIPLE = 10.0
-#: Allowed difference between a march's energy and the state's, relative to the energy: the
-#: same cell energies summed in another order differ by round-off (~1e-13 on 10^5 cells).
-MARCH_ENERGY_TOLERANCE = 1e-9
 #: A cell this many cells or fewer from a side is "next to" it in the failure message.
 NEXT_TO_SIDE_CELLS = 2
 
@@ -133,23 +141,44 @@ class Watchdog:
         c1_max = max(b.material.c1 for b in sim.bodies.values())
         self.velocity_limit = c1_max + LOAD_SPEED_MULTIPLE * load_speed(scenario)
         self._v2_limit = self.velocity_limit ** 2
+        self._fresh: dict[str, float] = {}  # each body's energy at the last full check, J
         self.initial_energy = self._energy_and_check()
         self._checked_step = sim.step
-        # the every-step energy of each body: its march's sum where the march is the step's last
-        # change of the body's state (no post stage acts on the body), else a pass of its own
+        # the bodies whose every-step energy is bounded by the work through their sides: those
+        # the first-order march advances, when no later stage of the step changes their state
+        # and no two-body contact touches them (the non-matching faces of two bodies exchange
+        # tractions whose work does not cancel face by face: up to 3.4e-4 of the energy in 16
+        # steps on the striker at half resolution, dissipated by the scheme; their own energy
+        # is summed instead)
         changed_after = {st.target.body for st in sim.post if isinstance(st.target, BodyTarget)}
+        changed_after |= {body for c in scenario.contacts.values() if c.is_two_body for body in (c.body, c.other_body)}
         self._marches = {st.target.body: st for st in sim.sweeps
                          if isinstance(st, FirstOrderMarch) and st.target.body not in changed_after}
+        self._faces = {name: _side_arrays(sim.bodies[name]) for name in self._marches}
         self._passes = tuple((name, b) for name, b in sim.bodies.items() if name not in self._marches)
         self._booking = tuple(st for st in sim.stages if st.work)  # the stages that book energy terms
-        self._body_energy = {name: b.energy() for name, b in sim.bodies.items()}  # after the last step
+        self._t = sim.t
+        self._entered: dict[str, float] = {}  # a marched body's E + plastic work, bounded (J)
+        self._reset_bounds()
+        self._energy = dict(self._fresh)  # each body's every-step energy (or bound) after the last step
+
+    def _reset_bounds(self) -> None:
+        """Start the marched bodies' bounds again from their energy at this full check."""
+        for name, march in self._marches.items():
+            self._entered[name] = self._fresh[name] + march.work.get("plastic_work", 0.0)
 
     def each_step(self, sim=None) -> None:
         """The energy balance after this step (the cheap check of every step, see the module)."""
         sim = self.sim
-        energies = {name: st.end_energy for name, st in self._marches.items()}
+        dt = sim.t - self._t
+        self._t = sim.t
+        energies = {}
         for name, b in self._passes:
             energies[name] = b.energy()
+        for name, march in self._marches.items():
+            velocities, tractions, areas = self._faces[name]
+            self._entered[name] += boundary_power(velocities, tractions, areas) * dt
+            energies[name] = self._entered[name] - march.work.get("plastic_work", 0.0)
         total = sum(energies.values())
         for d in sim.rigid_dies.values():
             total += d.kinetic_energy
@@ -160,12 +189,12 @@ class Watchdog:
             dissipated += w.get("plastic_work", 0.0) + w.get("friction_work", 0.0)
         budget = self.initial_energy + external
         scale = max(abs(self.initial_energy), abs(budget))
-        previous, self._body_energy = self._body_energy, energies
+        previous, self._energy = self._energy, energies
         if not total + dissipated <= budget + ENERGY_TOLERANCE * scale:  # NaN too
             if not math.isfinite(total):
                 self._checked_step = -1
                 self()  # the full check names the non-finite value or the runaway cell
-            raise RunFailure(self._energy_message(total + dissipated, budget, scale, energies, previous))
+            raise RunFailure(self._energy_message(total + dissipated, budget, scale, energies, previous, dt))
 
     def __call__(self, sim=None) -> None:
         sim = self.sim
@@ -177,39 +206,48 @@ class Watchdog:
         total = energy + sim.work("plastic_work") + sim.work("friction_work")
         scale = max(abs(self.initial_energy), abs(budget))
         if total > budget + ENERGY_TOLERANCE * scale:
-            raise RunFailure(self._energy_message(total, budget, scale, None, None))
-        if sim.step > 0:
-            self._check_marches(scale)
+            raise RunFailure(self._energy_message(total, budget, scale, None, None, 0.0))
+        self._reset_bounds()
+        self._energy.update({name: self._fresh[name] for name in self._marches})
 
-    def _check_marches(self, scale: float) -> None:
-        """Each march's energy is the state's (the every-step check relies on it)."""
-        sim = self.sim
-        for name, march in self._marches.items():
-            kinetic, strain, _ = sim.bodies[name].energy_sums()
-            if not abs(march.end_energy - (kinetic + strain)) <= MARCH_ENERGY_TOLERANCE * max(scale, kinetic + strain):
-                raise RunFailure(
-                    f"energy bookkeeping at step {sim.step}, t = {sim.t:.6g} s, body {name}: the state holds "
-                    f"{kinetic + strain:.9g} J, its march summed {march.end_energy:.9g} J: something changed the "
-                    f"state after the march, unseen by the every-step energy check")
-
-    def _energy_message(self, total: float, budget: float, scale: float, energies, previous) -> str:
+    def _energy_message(self, total: float, budget: float, scale: float, energies, previous, dt: float) -> str:
         sim = self.sim
         excess = (total - budget) / scale if scale > 0 else math.inf
         text = (f"energy from nowhere at step {sim.step}, t = {sim.t:.6g} s: kinetic + strain energy + "
                 f"dissipation = {total:.6g} J exceeds initial energy + external work = {budget:.6g} J "
                 f"by {excess:.3g} of it (allowed {ENERGY_TOLERANCE:g})")
-        if energies is not None:  # the every-step check: which body gained in this step
+        if energies is not None:  # the every-step check: which body gained in this step, and where
             name = max(energies, key=lambda n: energies[n] - previous[n])
-            text += (f"; in this step body {name} gained {energies[name] - previous[name]:.6g} J "
-                     f"({(energies[name] - previous[name]) / scale if scale > 0 else math.inf:.3g} of it), "
-                     f"{self._peak(name)}")
+            gain = energies[name] - previous[name]
+            text += (f"; in this step body {name} gained {gain:.6g} J "
+                     f"({gain / scale if scale > 0 else math.inf:.3g} of it)")
+            text += f", {self._entry(name, dt)}" if name in self._marches else f", {self._peak(name)}"
+            text += ": the update created energy"
         else:
-            text += f"; {self._peak(max(sim.bodies, key=lambda n: sim.bodies[n].energy()))}"
-        text += ": the update is unstable" if energies is None else ": the update created energy"
+            text += f"; {self._peak(max(sim.bodies, key=lambda n: sim.bodies[n].energy()))}: the update is unstable"
         if sim.rigid_dies:
             text += ("; a die with mass gains about a/2 of the energy it exchanges, a = the mass of the cells "
                      "it touches / its mass (docs/die-motion.md): a die that light needs a finer grid or more mass")
         return text
+
+    def _entry(self, name: str, dt: float) -> str:
+        """Where the work of the tractions brought energy into a marched body in this step: the
+        side with the most, and its face with the most."""
+        b = self.sim.bodies[name]
+        work = {}
+        for side, s in b.sides.items():
+            work[side] = (s.traction[0] * s.velocity[0] + s.traction[1] * s.velocity[1]) * s.face_area * dt
+        side = max(work, key=lambda k: float(work[k].sum()))
+        face = int(np.argmax(work[side]))
+        s = b.sides[side]
+        return (f"{float(work[side].sum()):.6g} J of it through side {side}{self._contact_on(name, side)}, "
+                f"most at its face {face} (x = {float(s.x[face]):.6g} m, y = {float(s.y[face]):.6g} m: "
+                f"{float(work[side][face]):.6g} J)")
+
+    def _contact_on(self, name: str, side: str) -> str:
+        contacts = [c for c, spec in self.scenario.contacts.items()
+                    if (spec.body, spec.side) == (name, side) or (spec.other_body, spec.other_side) == (name, side)]
+        return f" (contacts.{contacts[0]})" if contacts else ""
 
     def _peak(self, name: str) -> str:
         """Where body ``name``'s energy density (J/m^3) peaks, and the side (contact) it is next to."""
@@ -228,9 +266,7 @@ class Watchdog:
             distance.update(bottom=j, top=b.ny - 1 - j)
         side = min(distance, key=distance.get)
         if distance[side] <= NEXT_TO_SIDE_CELLS:
-            contacts = [c for c, spec in self.scenario.contacts.items()
-                        if (spec.body, spec.side) == (name, side) or (spec.other_body, spec.other_side) == (name, side)]
-            text += f", next to side {side}" + (f" (contacts.{contacts[0]})" if contacts else "")
+            text += f", next to side {side}{self._contact_on(name, side)}"
         return text
 
     def _energy_and_check(self) -> float:
@@ -247,6 +283,7 @@ class Watchdog:
                                  f"body {name}, {_where(b, int(cell))}")
             if v2_max > self._v2_limit:
                 raise RunFailure(self._runaway(name, b, int(fastest_cell(b.flat))))
+            self._fresh[name] = kinetic + strain
             total += kinetic + strain
         for name, d in sim.rigid_dies.items():
             e = d.kinetic_energy
@@ -261,6 +298,14 @@ class Watchdog:
         return (f"runaway velocity at step {self.sim.step}, t = {self.sim.t:.6g} s, body {name}, "
                 f"{_where(b, cell)}: |v| = {speed:.6g} m/s exceeds the limit {self.velocity_limit:.6g} m/s "
                 f"(largest wave speed + {LOAD_SPEED_MULTIPLE:g} x the largest load speed): the update is unstable")
+
+
+def _side_arrays(b) -> tuple:
+    """A body's sides as :func:`..kernels.diagnostics.boundary_power` takes them (the arrays
+    the boundary stages write in place, so taken once)."""
+    sides = list(b.sides.values())
+    return (tuple(s.velocity for s in sides), tuple(s.traction for s in sides),
+            np.array([s.face_area for s in sides]))
 
 
 def _where(b, cell: int) -> str:

@@ -42,7 +42,7 @@ import numpy as np
 from numba import njit
 
 from ..state import S11, S12, S22, S33, V1, V2
-from .diagnostics import displacement_range, energy_range
+from .diagnostics import displacement_range
 from .plastic import return_cells
 
 # Rows at least this long do the fused march's work for a row in one loop (_one_pass_row): its
@@ -256,13 +256,8 @@ def _y_march(interleave_x, plastic, displacement, q, j0, j1, mat, dx, dy, dt, en
     update (no later sweep reads it again): ``plastic``, the radial return of
     :func:`.plastic.return_cells` (``plastic_law = (yield_stress, cell_volume)``, Pa and m^3),
     and ``displacement``, ``u += dt v``; ``cells = (flat, u, eps_p, yielding)``: ``q`` as
-    (NQ, n_cells), ``u`` (2, n_cells) m, ``eps_p`` and ``yielding`` (n_cells,).
-
-    Returns ``(plastic work, energy)`` in J: the plastic work (0 without ``plastic``), and with
-    ``interleave_x`` (the march: each row is final once its iteration ends) the kinetic + strain
-    energy of rows ``j0 .. j1 - 1`` after the step, summed on each row while it is in cache
-    (:func:`.diagnostics.energy_range`; 0 without ``interleave_x``): the watchdog's every-step
-    energy at a few percent of the cost of a pass of its own.
+    (NQ, n_cells), ``u`` (2, n_cells) m, ``eps_p`` and ``yielding`` (n_cells,). Returns the
+    plastic work (J), 0 without ``plastic``.
     """
     below, above = ends
     march, x_faces = scratch
@@ -283,7 +278,6 @@ def _y_march(interleave_x, plastic, displacement, q, j0, j1, mat, dx, dy, dt, en
         for i in range(nx - 1):
             _x_face(q, j0 + 1, i, xc, z1, z2)
     work = 0.0
-    energy = 0.0
     row_yielded = False  # the row below yielded: the return goes straight to this row
     # the face row under row j: the one-pass rows update it in place, the others alternate
     # between the two rows of ``march``
@@ -326,9 +320,7 @@ def _y_march(interleave_x, plastic, displacement, q, j0, j1, mat, dx, dy, dt, en
             w, row_yielded = return_cells(flat, j * nx, (j + 1) * nx, mu, yield_stress, eps_p, yielding,
                                           cell_volume, row_yielded)
             work += w
-        if interleave_x:
-            energy += energy_range(flat, j * nx, (j + 1) * nx, mat[0], mat[1], mu, cell_volume)
-    return work, energy
+    return work
 
 
 def _march_variant(interleave_x, plastic, displacement):
@@ -349,5 +341,5 @@ _MARCH_VARIANTS = {(i, p, d): _march_variant(i, p, d) for i in (False, True) for
 def y_march_kernel(interleave_x: bool, plastic: bool, displacement: bool):
     """The y march compiled for these static choices (see :func:`_y_march`), called as
     ``kernel(q, j0, j1, mat, dx, dy, dt, ends, scratch, x_sides, cells, plastic_law)``; returns
-    ``(plastic work, energy after the step)`` in J (the energy with ``interleave_x`` only)."""
+    the plastic work (J)."""
     return _MARCH_VARIANTS[(bool(interleave_x), bool(plastic), bool(displacement))]

@@ -228,8 +228,7 @@ class ElasticUpdate(Stage):
     def _y_first_order(self, dt: float, fused: bool, yield_stress: float | None, displacement: bool) -> float:
         """The first-order y sweep; ``fused``: with the x update of each row (the rows the
         "x ends" sweep left out), the plastic return (``yield_stress`` Pa, None: none) and the
-        displacement (``displacement``) on each row within the march. Returns the plastic work
-        and, ``fused``, the kinetic + strain energy after the step (J; 0 otherwise)."""
+        displacement (``displacement``) on each row within the march. Returns the plastic work."""
         b = self.body
         rho, lam, mu = self.rho, self.lam, self.mu
         bottom, top = b.sides["bottom"], b.sides["top"]
@@ -248,7 +247,7 @@ class ElasticUpdate(Stage):
         works = threads.run_chunks(kernel, [
             (b.q, j0, j1, (rho, lam, mu), b.dx, b.dy, dt, (ends[c], ends[c + 1]), (self._y_march[c], self._x_faces[c]),
              x_sides, cells, law) for c, (j0, j1) in enumerate(chunks)])
-        return sum(w for w, _ in works), sum(e for _, e in works)
+        return sum(works)
 
 
 @stage_kind("displacement", "displacement integration", section="cell", rank=0, fields=DISPLACEMENT_FIELDS)

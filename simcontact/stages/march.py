@@ -24,8 +24,7 @@ class FirstOrderMarch(ElasticUpdate):
     """The first-order elastic update of one body with its cell stages fused into the y march.
 
     ``yield_stress`` (Pa) or None: the plastic return on each row (and the ``plastic_work`` it
-    books); ``displacement``: ``u += dt v`` on each row. Each march also sums the body's
-    kinetic + strain energy after the step (``end_energy``, J), on each row while it is in cache.
+    books); ``displacement``: ``u += dt v`` on each row.
     """
 
     @staticmethod
@@ -53,10 +52,6 @@ class FirstOrderMarch(ElasticUpdate):
         if yield_stress is not None:
             self.work = {"plastic_work": 0.0}
         self.sequences = (((("x",), "x ends"), (("y",), "y after x ends")),)
-        #: kinetic + strain energy of the body after the last march (J per unit depth), summed
-        #: row by row in the march; the watchdog's every-step energy where no later stage of the
-        #: step changes the body's state (:mod:`simcontact.watchdog`). NaN before the first step.
-        self.end_energy = float("nan")
 
     def sweep(self, axis: str, dt: float) -> None:
         b = self.body
@@ -68,6 +63,6 @@ class FirstOrderMarch(ElasticUpdate):
                            (left.velocity, left.traction, right.velocity, right.traction), self._x_faces[c, 0])
             return
         assert axis == "y after x ends", axis
-        work, self.end_energy = self._y_first_order(dt, True, self.yield_stress, self.displacement)
+        work = self._y_first_order(dt, True, self.yield_stress, self.displacement)
         if self.yield_stress is not None:
             self.work["plastic_work"] += work

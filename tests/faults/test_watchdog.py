@@ -108,3 +108,86 @@ def test_unconverged_solves_warn_on_a_completed_run(tmp_path):
     h = open_run(tmp_path / "u.h5")["history"].ds
     assert int(h.unconverged_solves.values[-1]) > 0
     assert np.isfinite(h.kinetic_energy.values).all()
+
+
+# Faulty contacts (planted): in one step, the traction a contact gives its body's side gets a
+# tangential zigzag of +-P from face to face (the die contact's face velocity the matching
+# +-P / Z2, as the characteristic relation wants). The energy it brings in sits in grid-scale
+# modes, which the first-order scheme dissipates within a few steps, long before the full check
+# at step 32: the failure mode of a two-body pairing bug that once gained 28 % at step 172 of
+# configs/striker.toml and still ended "completed". Measured excess of the balance (of the
+# initial energy): elastic striker, P = 5 GPa: +0.26 at step FAULT_STEP, negative again four
+# steps later; strip against the tool, P = 1 GPa: +0.16, under 1e-3 eight steps later, 5e-5 at
+# step 32.
+FAULT_STEP = 17  # not a multiple of WATCH_EVERY; the one output before the end is at step ~40
+# coarse and short (41 and 62 steps), elastic (yield stresses far above any stress here), so that
+# the spike is dissipated by the scheme, not booked as plastic work: (config, overrides, P in Pa)
+FAULTY_SCENES = {
+    "two-body contact": ("configs/striker.toml", ["bodies.striker.cells=[20, 20]", "bodies.plate.cells=[96, 16]",
+                                                  "end_time=3e-6", "materials.steel.yield_stress=1e13",
+                                                  "materials.al6061.yield_stress=1e13", "output.interval=2.9e-6"],
+                         5.0e9),
+    "die contact": ("configs/machining.toml", ["bodies.specimen.cells=[120, 15]", "end_time=3e-6",
+                                               "materials.al6061.yield_stress=1e13", "output.interval=2.9e-6"], 1.0e9),
+}
+# what the message says: the body, and where (the two-body contact's bodies are summed: the
+# energy density's peak; a die contact's marched body is bounded by its sides' work: the face)
+WHERE = {"two-body contact": ("body striker gained", "next to side bottom (contacts.impact)", ", y=0)"),
+         "die contact": ("body specimen gained", "through side bottom (contacts.tool)", "most at its face")}
+
+
+def _faulty_contact(monkeypatch, kind: str):
+    from simcontact.stages import body_contact, die_contact
+
+    zigzag_pa = FAULTY_SCENES[kind][2]
+    if kind == "two-body contact":  # the applied traction of body a's side, before the face velocity follows
+        real = body_contact.traction_field_side
+        calls = {"n": 0}
+
+        def faulty(v0, t0, n1, n2, z1, z2, traction, w, t):
+            calls["n"] += 1  # two calls a step: body a's side, then body b's
+            if calls["n"] == 2 * FAULT_STEP - 1:
+                traction = traction.copy()
+                traction[0] += np.where(np.arange(traction.shape[1]) % 2 == 0, zigzag_pa, -zigzag_pa)
+            return real(v0, t0, n1, n2, z1, z2, traction, w, t)
+
+        monkeypatch.setattr(body_contact, "traction_field_side", faulty)
+        return
+    real_apply = die_contact.DieContact.apply
+    steps = {"n": 0}
+
+    def apply(self, t, dt):  # the face state the die contact leaves for the sweep
+        real_apply(self, t, dt)
+        steps["n"] += 1
+        if steps["n"] == FAULT_STEP:
+            zigzag = np.where(np.arange(self.side.traction.shape[1]) % 2 == 0, zigzag_pa, -zigzag_pa)
+            self.side.traction[0] += zigzag  # the side is the bottom: x is tangential
+            self.side.velocity[0] += zigzag / self.z2
+
+    monkeypatch.setattr(die_contact.DieContact, "apply", apply)
+
+
+@pytest.mark.parametrize("kind", FAULTY_SCENES)
+def test_one_step_energy_spike_at_a_contact_fails_the_run_at_that_step(tmp_path, monkeypatch, kind):
+    """A planted faulty contact: the run fails at the step of the fault, naming the body that
+    gained, its gain, and where (next to the contact)."""
+    _faulty_contact(monkeypatch, kind)
+    path, overrides, _ = FAULTY_SCENES[kind]
+    res = run_scenario(load_scenario(path, overrides), out=tmp_path / "f.h5")
+    assert res.status == "failed" and res.exit_code == 1, res.message
+    assert res.message.startswith(f"energy from nowhere at step {FAULT_STEP},"), res.message
+    assert all(words in res.message for words in WHERE[kind]), res.message
+    assert read_status(res.path)["status"] == "failed"
+
+
+@pytest.mark.parametrize("kind", FAULTY_SCENES)
+def test_the_same_spike_passes_a_check_every_16_steps(tmp_path, monkeypatch, kind):
+    """Without the every-step balance (the watchdog as it was: every 16 steps and at outputs),
+    the same faults end ``completed``: the test above is the failure mode, not a weaker one."""
+    from simcontact.watchdog import Watchdog
+
+    _faulty_contact(monkeypatch, kind)
+    monkeypatch.setattr(Watchdog, "each_step", lambda self, sim=None: None)
+    path, overrides, _ = FAULTY_SCENES[kind]
+    res = run_scenario(load_scenario(path, overrides), out=tmp_path / "g.h5")
+    assert res.status == "completed", res.message

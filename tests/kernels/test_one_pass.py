@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from simcontact.kernels import godunov
-from simcontact.kernels.diagnostics import watch_sums
 from simcontact.state import NQ
 
 RHO, LAM, MU = 7850.0, 121.15e9, 80.77e9
@@ -49,16 +48,11 @@ def test_march_equals_x_then_y(nx, rows, plastic):
                 godunov.x_rows(q, j, j + 1, (RHO, LAM, MU), DX, DT, tuple(sides), x_faces)
         else:  # the x sweep of the whole range as a pass of its own
             godunov.x_rows(q, j0, j1, (RHO, LAM, MU), DX, DT, tuple(sides), x_faces)
-        work, energy = _march(q, u, eps_p, yielding, sides, below, above, j0, j1, interleave, plastic, True)
-        runs.append((q, u, eps_p, yielding, work, energy))
-    (q1, u1, e1, y1, w1, energy1), (q2, u2, e2, y2, w2, energy2) = runs
+        work = _march(q, u, eps_p, yielding, sides, below, above, j0, j1, interleave, plastic, True)
+        runs.append((q, u, eps_p, yielding, work))
+    (q1, u1, e1, y1, w1), (q2, u2, e2, y2, w2) = runs
     assert np.array_equal(q1, q2) and np.array_equal(u1, u2)
     assert np.array_equal(e1, e2) and np.array_equal(y1, y2) and w1 == w2
-    # the march's energy is that of the rows it advanced, after the step (the same densities
-    # summed in another order: equal to round-off, 1e-12 relative is ~1e4 roundings of margin);
-    # the pass without the interleaved x sweep books none
-    kinetic, strain, _ = watch_sums(q1[:, j0:j1].reshape(NQ, -1), RHO, LAM, MU, DX * DY)
-    assert energy1 == pytest.approx(kinetic + strain, rel=1e-12) and energy2 == 0.0
     assert not np.array_equal(q1, q0)  # the rows did move
     assert (y1.any() and w1 > 0) if plastic else (w1 == 0 and not y1.any())
     # rows outside the range are untouched
