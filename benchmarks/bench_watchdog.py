@@ -10,8 +10,9 @@ load falls on all alike) until each has made ``N`` steps, with after each step
   every :data:`WATCH_EVERY` steps (what a run does now);
 * ``full each step``: the full check after every step (the option rejected for its cost).
 
-Prints each variant's time per step and the ratios to ``every 16``: median, smallest and
-largest over the rounds. The march's own energy sum is in all three (it is part of the march);
+Prints each variant's time per step and its ratio to ``every 16``: of the totals, the median
+and quartiles of the rounds' ratios, and of the fastest tenth of the rounds (on a machine
+shared with other work, the least disturbed rounds). The march's own energy sum is in all three (it is part of the march);
 its cost shows against the code before it only (docs/output.md gives both figures).
 """
 
@@ -55,7 +56,8 @@ def bench(path: str, steps: int, batch: int, overrides: list[str] | None = None,
     rounds: dict[str, list[float]] = {v: [] for v in VARIANTS}
     done = 0
     while done < steps:
-        for sim, dog, variant in runs:
+        k = (done // batch) % len(runs)  # each round in another order: no variant always first
+        for sim, dog, variant in runs[k:] + runs[:k]:
             start = clock()
             for _ in range(batch):
                 _step(sim, dog, variant)
@@ -82,7 +84,8 @@ def main(argv: list[str] | None = None) -> None:
         t = np.array(rounds[variant])
         r = t / base
         print(f"  {variant:15s} {1e6 * np.median(t):8.1f} us/step   x every 16: total {t.sum() / base.sum():.3f}, "
-              f"median {np.median(r):.3f}, range {r.min():.3f}-{r.max():.3f}")
+              f"median of the rounds {np.median(r):.3f} (quartiles {np.quantile(r, 0.25):.3f}-"
+              f"{np.quantile(r, 0.75):.3f}), fastest tenth {np.quantile(t, 0.1) / np.quantile(base, 0.1):.3f}")
 
 
 if __name__ == "__main__":
