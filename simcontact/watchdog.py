@@ -6,9 +6,10 @@ gained 28 % in one step, gone before the next look 16 steps later) fails the run
 appears, naming the body that gained and where. What the balance takes as a body's energy:
 
 * a body the first-order march advances (:class:`.stages.march.FirstOrderMarch`, with no stage
-  after it in the step changing the body's state, and in no two-body contact): its energy at the last full check plus the
-  work the tractions did on it through its sides since (:func:`..kernels.diagnostics.boundary_power`
-  over the face velocities and tractions the sweeps used), less the plastic work booked since.
+  after it in the step changing the body's state, and in no two-body contact): its energy at
+  the last full check plus the work the tractions did on it through its sides since
+  (:func:`..kernels.diagnostics.boundary_power` over the face velocities and tractions the
+  sweeps used), less the plastic work booked since.
   That is an upper bound of its energy: a first-order Godunov sweep at CFL <= 1 is the cell
   average of exact solutions, so no cell gains more than what flows through its faces (Jensen:
   the energy is convex), and the radial return removes at least the work it books
@@ -150,10 +151,10 @@ class Watchdog:
         # tractions whose work does not cancel face by face: up to 3.4e-4 of the energy in 16
         # steps on the striker at half resolution, dissipated by the scheme; their own energy
         # is summed instead)
-        changed_after = {st.target.body for st in sim.post if isinstance(st.target, BodyTarget)}
-        changed_after |= {body for c in scenario.contacts.values() if c.is_two_body for body in (c.body, c.other_body)}
+        not_bounded = {st.target.body for st in sim.post if isinstance(st.target, BodyTarget)}
+        not_bounded |= {body for c in scenario.contacts.values() if c.is_two_body for body in (c.body, c.other_body)}
         self._marches = {st.target.body: st for st in sim.sweeps
-                         if isinstance(st, FirstOrderMarch) and st.target.body not in changed_after}
+                         if isinstance(st, FirstOrderMarch) and st.target.body not in not_bounded}
         self._faces = {name: _side_arrays(sim.bodies[name]) for name in self._marches}
         self._passes = tuple((name, b) for name, b in sim.bodies.items() if name not in self._marches)
         self._booking = tuple(st for st in sim.stages if st.work)  # the stages that book energy terms
