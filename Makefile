@@ -31,6 +31,7 @@ bench: $(STAMP)
 	$(BIN)/python -m benchmarks.bench_materials
 	$(BIN)/python -m benchmarks.bench_release
 	$(BIN)/python -m benchmarks.bench_mapped
+	$(BIN)/python -m benchmarks.bench_watchdog configs/machining.toml --cpu
 
 # PyClaw (clawpack 5.14, built from source: needs gfortran) in its own environment, against simcontact
 PEERS_VENV := .venv-peers
