@@ -83,6 +83,12 @@ class MovingGridBody(MappedGridBody):
         m = self.material
         return mass_watch_sums(self.flat, self._mass_flat, m.lam, m.mu, self._area_flat)
 
+    def energy(self) -> float:
+        """Kinetic + strain energy (J per unit depth) with each cell's own mass and current area
+        (the density changes with the grid): the watchdog's every-step sum."""
+        kinetic, strain, _ = self.energy_sums()
+        return kinetic + strain
+
     def current_geometry(self) -> GridGeometry:
         """The geometry of the current nodes (for the output: centroids, areas, nodes)."""
         return GridGeometry.of(self.nodes[0].copy(), self.nodes[1].copy())
