@@ -177,6 +177,9 @@ def _newton_from_guess(law, thermal, e, pe, trial, three_mu, dt, guess):
     return -1.0
 
 
+#: The second tier runs branch-free over all the cells (vectorised, ~9 ns a cell here) where more
+#: than 1 / VECTOR_SECOND_TIER of them are deferred, cell by cell (~45 ns) otherwise.
+VECTOR_SECOND_TIER = 8
 #: |(d - d0) / d0| at most for the first pass's step: there the memo's ln(d / d0) and
 #: ((e + d) / (e + d0))^n are series to the 4th power (left-out terms below 1e-20).
 STEP_RANGE = 1e-4
@@ -262,18 +265,15 @@ def _variant(heating):
                 tsm = memo[M_THERMAL, k]
                 valid = valid & (memo[M_TEMPERATURE, k] == temp)
                 thermal = 1.0 - tsm
-                # one division for the three reciprocals 1 / e, 1 / (e + d0), 1 / (T - T_room)
-                # (1 for the last before the first heating, where the memo of T*^m is forgotten)
-                base = temp - t_room if temp > t_room else 1.0
-                inv = 1.0 / (e * ed0 * base)
-                inv_base = e * ed0 * inv
-                inv = inv * base
+                # (1 before the first heating, where the memo of T*^m is forgotten anyway)
+                inv_base = 1.0 / (temp - t_room if temp > t_room else 1.0)
             else:
                 thermal = 1.0
-                inv = 1.0 / (e * ed0)
             outside = trial > (a + b * pe) * thermal
-            u = d0 * ed0 * inv  # d0 / e
-            w = d0 * e * inv  # d0 / (e + d0)
+            # three divisions apart (1 / e, 1 / (e + d0), 1 / (T - T_room)): merged into one and
+            # products the pass was 5-15 % slower (a longer chain of dependent operations)
+            u = d0 / e
+            w = d0 / ed0
             # one Newton step in x = (d - d0) / d0 from x = 0, where ln(d / (dt rate0)) is the
             # memo's: g(x) = sigma_tr - 3 mu d0 (1 + x) - Y, -dg/dx = 3 mu d0 + d0 dY/dd
             pw = pe * _power_series(cn, u)
@@ -329,6 +329,85 @@ def _variant(heating):
             work += y_new * d if accept else 0.0
         return work, n_deferred
 
+    @njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc", "contract"})
+    def _two_step_pass(q, k0, k1, mu, law, eps_p, yielding, temperature, memo, deferred, dt):
+        """The second tier branch-free over cells ``k0 .. k1 - 1`` (it vectorises), for the
+        deferred cells with a valid memo (outside the yield surface, by the first tier's flags):
+        returns the plastic work (J/m^3 summed) of the cells it accepts (their flag cleared) and
+        the number still deferred (flag 2: the second tier tried)."""
+        a, b, n, c = law[0], law[1], law[2], law[3]
+        t_room, heat = law[6], law[8]
+        cn = _binomial_coefficients(n)
+        cm = _binomial_coefficients(law[5])
+        three_mu = 3.0 * mu
+        work = 0.0
+        n_deferred = 0
+        if k0 < 0:  # k >= 0 for LLVM: no negative-index wraparound, the loop vectorises
+            return work, n_deferred
+        for j in range(k1 - k0):
+            k = k0 + j
+            s11 = q[S11, k]
+            s22 = q[S22, k]
+            s33 = q[S33, k]
+            s12 = q[S12, k]
+            p = (s11 + s22 + s33) * (1.0 / 3.0)
+            d11 = s11 - p
+            d22 = s22 - p
+            d33 = s33 - p
+            trial = np.sqrt(1.5 * (d11 * d11 + d22 * d22 + d33 * d33 + 2.0 * s12 * s12))
+            e = eps_p[k]
+            flag = deferred[k]
+            memo_e = memo[M_EPS, k]
+            pe = memo[M_POWER, k]
+            rate = memo[M_RATE, k]
+            lnr = memo[M_LOG_RATE, k]
+            ratio = memo[M_RATIO, k]
+            ln_ratio = memo[M_LOG_RATIO, k]
+            active = (flag == 1) & (memo_e == e)
+            if heating:
+                temp = temperature[k]
+                tsm = memo[M_THERMAL, k]
+                memo_temp = memo[M_TEMPERATURE, k]
+                active = active & (memo_temp == temp)
+                thermal = 1.0 - tsm
+                inv_base = 1.0 / (temp - t_room if temp > t_room else 1.0)
+            else:
+                thermal = 1.0
+            d0 = rate * dt
+            ok, d, pw, lr = _two_steps(a, b, n, c, cn, thermal, trial, three_mu, e, pe, lnr, d0)
+            accept = active & ok
+            y_new = trial - three_mu * d
+            scale = y_new / trial
+            q[S11, k] = p + scale * d11 if accept else s11
+            q[S22, k] = p + scale * d22 if accept else s22
+            q[S33, k] = p + scale * d33 if accept else s33
+            q[S12, k] = scale * s12 if accept else s12
+            e_new = e + d
+            eps_p[k] = e_new if accept else e
+            memo[M_EPS, k] = e_new if accept else memo_e
+            memo[M_POWER, k] = pw if accept else pe
+            ratio_new = ratio * (d / d0)
+            ln_ratio_new = ln_ratio + (lr - lnr)
+            memo[M_RATE, k] = d / dt * ratio_new if accept else rate
+            memo[M_LOG_RATE, k] = lr + ln_ratio_new if accept else lnr
+            memo[M_RATIO, k] = ratio_new if accept else ratio
+            memo[M_LOG_RATIO, k] = ln_ratio_new if accept else ln_ratio
+            if heating:
+                warming = heat * y_new * d
+                temp_new = temp + warming
+                rise = warming * inv_base
+                tsm_new = tsm * _power_series(cm, rise)
+                fits = (temp > t_room) & (rise <= SERIES_RANGE) & (tsm_new < 1.0)
+                temperature[k] = temp_new if accept else temp
+                memo[M_THERMAL, k] = tsm_new if accept else tsm
+                memo[M_TEMPERATURE, k] = (temp_new if fits else np.nan) if accept else memo_temp
+            yielding[k] = yielding[k] | accept
+            still = (flag != 0) & (not accept)
+            deferred[k] = 2 if still else 0
+            n_deferred += still
+            work += y_new * d if accept else 0.0
+        return work, n_deferred
+
     @njit(cache=True, nogil=True, error_model="numpy")
     def _deferred_pass(q, k0, k1, mu, law, eps_p, yielding, temperature, memo, deferred, dt):
         """The second and third tiers for the deferred cells among ``k0 .. k1 - 1`` (clears their
@@ -340,7 +419,8 @@ def _variant(heating):
         three_mu = 3.0 * mu
         work = 0.0
         for k in range(k0, k1):
-            if not deferred[k]:
+            flag = deferred[k]
+            if not flag:
                 continue
             deferred[k] = 0
             s11 = q[S11, k]
@@ -356,8 +436,9 @@ def _variant(heating):
             valid = memo[M_EPS, k] == e
             if heating:
                 valid = valid and memo[M_TEMPERATURE, k] == temperature[k]
-            if valid:
-                # a valid memo is deferred only outside the yield surface (the first pass's flags)
+            if valid and flag == 1:
+                # a valid memo is deferred only outside the yield surface (the first pass's flags);
+                # flag 2: the vectorised second tier tried
                 thermal = 1.0 - memo[M_THERMAL, k] if heating else 1.0
                 lnr = memo[M_LOG_RATE, k]
                 d0 = memo[M_RATE, k] * dt
@@ -428,14 +509,18 @@ def _variant(heating):
     @njit(cache=True, nogil=True, error_model="numpy")
     def return_johnson_cook(q, k0, k1, mu, law, eps_p, yielding, temperature, memo, deferred, cell_volume, dt):
         work, n_deferred = _series_pass(q, k0, k1, mu, law, eps_p, yielding, temperature, memo, deferred, dt)
+        if n_deferred * VECTOR_SECOND_TIER > k1 - k0:
+            more, n_deferred = _two_step_pass(q, k0, k1, mu, law, eps_p, yielding, temperature, memo, deferred, dt)
+            work += more
         if n_deferred > 0:
             work += _deferred_pass(q, k0, k1, mu, law, eps_p, yielding, temperature, memo, deferred, dt)
         return work * cell_volume
 
-    return _series_pass, _deferred_pass, return_johnson_cook
+    return _series_pass, _deferred_pass, return_johnson_cook, _two_step_pass
 
 
-#: heating -> (the first pass, the second pass, the whole return)
+#: heating -> (the first tier, the second and third tiers cell by cell, the whole return, the second
+#: tier vectorised)
 _VARIANTS = {False: _variant(False), True: _variant(True)}
 
 
