@@ -40,8 +40,8 @@ from .bench import STEEL, _time_interleaved
 
 RATE = 1e4  # 1/s
 SIDE = 0.01  # m
-#: Untimed steps of Johnson–Cook after every cell yields (the series of the memo hold from ~25)
-ONSET_STEPS = 60
+#: Untimed steps of Johnson–Cook after every cell yields (the first tier holds from ~80)
+ONSET_STEPS = 120
 
 #: model -> (plastic material, its elastic twin)
 MODELS = {
