@@ -10,12 +10,12 @@ with hardening). Per model the elastic–plastic / elastic step ratio, each pair
 against the same material's elastic twin; the fraction of cells that returned in the last step
 is printed so that "worst case" is checked, not assumed.
 
-Johnson–Cook is timed with the return a run uses (each cell's remembered power and rate,
-:mod:`simcontact.kernels.johnson_cook_series`) and, interleaved in the same batches, with the
-reference return (:func:`simcontact.kernels.hardening.return_kernel`), from
+Johnson–Cook is timed with the return a run uses (each cell's remembered power and predicted
+rate, :mod:`simcontact.kernels.johnson_cook_series`) and, interleaved in the same batches, with
+the reference return (:func:`simcontact.kernels.hardening.return_kernel`), from
 :data:`ONSET_STEPS` steps after every cell yields: a cell's first steps of flow, where its plastic
-strain is still small against the step's increment, take the reference return (timed apart,
-``onset ms/step``).
+strain is still small against the step's increment, take the reference return, the next ones
+(its rate still settling) the two-step second tier (timed apart, ``onset ms/step``).
 """
 
 from __future__ import annotations

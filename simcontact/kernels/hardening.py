@@ -21,8 +21,9 @@ cell ``Y d`` (J/m^3) and ``eps_p`` the same measure as the ideally plastic kerne
   Newton's method on ``g`` kept inside the bracket ``[0, sigma_tr / (3 mu)]`` (``g`` > 0 at 0,
   <= 0 at the top; a step leaving the bracket is a bisection), stopped at
   ``|g| <= NEWTON_TOLERANCE * sigma_tr`` or at a bracket narrower than ``1e-15`` of the
-  increment. A run takes this return only for the cells that
-  :mod:`.johnson_cook_series` defers (their first steps of flow, a rate below rate0). The power ``eps_p^n`` is taken once per cell (a binomial series
+  increment. A run takes this return only for the cells that the polynomial tiers of
+  :mod:`.johnson_cook_series` defer (their first steps of flow, a rate below rate0, a rate that
+  changed by more than 5 % a step). The power ``eps_p^n`` is taken once per cell (a binomial series
   about it inside the iteration, :data:`SERIES_RATIO`).
   The temperature is that of the step's start (explicit in T); with heating the cell then warms
   by ``beta Y d / (rho c_p)``.
