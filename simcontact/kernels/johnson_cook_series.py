@@ -180,8 +180,8 @@ def _newton_from_guess(law, thermal, e, pe, trial, three_mu, dt, guess):
 #: The second tier runs branch-free over all the cells (vectorised, ~9 ns a cell here) where more
 #: than 1 / VECTOR_SECOND_TIER of them are deferred, cell by cell (~45 ns) otherwise.
 VECTOR_SECOND_TIER = 8
-#: |(d - d0) / d0| at most for the first pass's step: there the memo's ln(d / d0) and
-#: ((e + d) / (e + d0))^n are series to the 4th power (left-out terms below 1e-20).
+#: |(d - d0) / d0| at most for the first tier's step: there the memo's ln(d / d0) is a series to
+#: the 4th power and ((e + d) / (e + d0))^n one to the 3rd (left-out terms below 1e-20).
 STEP_RANGE = 1e-4
 
 
