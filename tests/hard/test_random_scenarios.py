@@ -252,6 +252,10 @@ KNOWN_ENERGY_GAIN = {
     # (found when the watchdog began to check every step; the every-16-steps check missed it
     # because the scheme dissipates it again within 16 steps)
     93: "two-body contact on a plate face wider than the striker creates energy in its first step",
+    # two-body contact, an 8 x 6 plastic striker on an 8 x 6 plate with cells 2.9 times wider,
+    # order 1, CFL 1, f = 0.1: the plate gains 1.5 % of the energy in the first step (0.77 % over
+    # the balance, allowed 0.1 %); the same defect on non-matching coarse grids
+    163: "two-body contact on non-matching coarse grids creates energy in its first step",
 }
 
 
