@@ -94,6 +94,7 @@ def _with_reference_return(sim: Simulation) -> Simulation:
         if isinstance(stage, JohnsonCookCorrection):
             stage.kernel = return_kernel(JOHNSON_COOK, stage._temperature.size > 1)
             stage.apply = types.MethodType(HardeningCorrection.apply, stage)
+            stage._return = types.MethodType(HardeningCorrection._return, stage)
     return sim
 
 
