@@ -73,3 +73,14 @@ def test_akantu_mesh_is_the_simcontact_grid_with_the_block_nodes_first(tmp_path)
         assert 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) > 0
     assert all(xy[i, 1] == 0.0 for seg in lines["3"] + lines["4"] for i in seg)
     assert all(i < block for seg in lines["3"] for i in seg) and all(i >= block for seg in lines["4"] for i in seg)
+
+
+def test_materials_benchmark_runs_every_model_with_the_reference_return():
+    """`make bench`'s materials rows run (a small grid, short timings): every model, the
+    Johnson–Cook ones also with the reference return swapped into the stage, every cell yielding.
+    Timings are printed by the benchmark, never asserted."""
+    from benchmarks.bench_materials import bench_materials
+
+    rows = bench_materials(0.02, 20, (1,))
+    assert len(rows) == 7
+    assert sum("reference" in str(r) for r in rows) == 2
