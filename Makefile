@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: run test test-fast bench bench-peers env clean figures docs reference
+.PHONY: run test test-long test-fast bench bench-peers env clean figures docs reference
 
 env: $(STAMP)
 
@@ -18,7 +18,11 @@ run: $(STAMP)
 	$(BIN)/simcontact run configs/machining.toml --overwrite
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -m "not long"
+
+# the verifications at full resolution (minutes each), outside make test's 15-minute budget
+test-long: $(STAMP)
+	$(BIN)/python -m pytest -q -m long
 
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest -q -m "unit and not slow"

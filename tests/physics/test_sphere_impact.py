@@ -32,7 +32,7 @@ def test_sphere_impact_coarse_grid_through_the_accuracy_path(tmp_path):
     assert row.error == max(abs(m["contact_time_error"]), abs(m["peak_force_error"]))
 
 
-@pytest.mark.slow
+@pytest.mark.long  # make test-long: about 75 s warm, 4 min on a loaded machine
 def test_sphere_impact_within_three_percent_of_hertz(tmp_path):
     """Hertz impact (the issue's target): at 256 x 128 cells (the pole's cells 7 um, 30 points
     across the largest contact radius a_m = 0.42 mm) the contact time and the peak force are
