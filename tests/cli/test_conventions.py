@@ -33,8 +33,13 @@ def test_python_dash_m_stays():
     assert p.returncode == 0 and p.stdout.strip() == f"simcontact {__version__}"
 
 
-def test_shell_completion_script():
-    r = runner.invoke(app, ["--show-completion", "bash"], prog_name="simcontact")
+def test_shell_completion_script(monkeypatch):
+    # typer takes the shell from the calling process (shellingham), not from an argument: a
+    # suite started from make or a CI runner may have no shell above it, so bash is fixed here
+    import shellingham
+
+    monkeypatch.setattr(shellingham, "detect_shell", lambda *a, **k: ("bash", "/bin/bash"))
+    r = runner.invoke(app, ["--show-completion"], prog_name="simcontact")
     assert r.exit_code == 0
     assert "complete" in r.output and "_SIMCONTACT_COMPLETE" in r.output
     assert "--install-completion" in runner.invoke(app, ["--help"]).output
